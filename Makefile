@@ -1,0 +1,41 @@
+# Set-up and the everyday commands. `make demo` and `make test` each build the virtual
+# environment on first use (Python 3.11, ROS 2 Jazzy PyPI wheels, the package in editable mode).
+PYTHON ?= python3
+VENV   ?= .venv
+BIN     = $(VENV)/bin
+STAMP   = $(VENV)/.installed
+
+# DDS traffic stays on this machine; each command picks its own domain unless one is given.
+export ROS_AUTOMATIC_DISCOVERY_RANGE ?= LOCALHOST
+export ROS_DOMAIN_ID ?= 73
+export NUMBA_CACHE_DIR ?= $(CURDIR)/.numba_cache
+
+DURATION ?= 10
+OUT      ?= demo_output
+
+.PHONY: setup demo test bench soak clean
+
+setup: $(STAMP)
+
+$(STAMP): setup.py requirements/ros-pypi.txt requirements/test.txt
+	$(PYTHON) -m venv $(VENV)
+	$(BIN)/pip install -q --upgrade pip
+	$(BIN)/pip install -q -r requirements/ros-pypi.txt -r requirements/test.txt
+	$(BIN)/pip install -q -e .
+	touch $(STAMP)
+
+demo: $(STAMP)
+	$(BIN)/spindle_demo --duration $(DURATION) --out $(OUT)
+
+test: $(STAMP)
+	$(BIN)/python -m pytest -q test
+
+bench: $(STAMP)
+	$(BIN)/spindle_bench
+	$(BIN)/python benchmarks/node_cost.py
+
+soak: $(STAMP)
+	$(BIN)/python benchmarks/soak.py --minutes 10
+
+clean:
+	rm -rf $(VENV) .numba_cache build install log *.egg-info

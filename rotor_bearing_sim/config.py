@@ -1,0 +1,527 @@
+"""The one configuration schema, for the node and every CLI.
+
+Written as a ROS 2 parameters file (``spindle_sim: ros__parameters: ...``); nested keys flatten to
+dotted parameter names (``bearings.left.ball_count``). :func:`parse_parameters` turns the flat
+mapping into frozen, validated dataclasses: the model core never sees raw dicts. Every bad or
+missing value raises :class:`ConfigError` naming the parameter, the value and what is allowed.
+
+The defaults are the embedded grinding spindle of the paper's Table 6 (also shipped as
+``config/grinding_spindle.yaml``).
+"""
+from __future__ import annotations
+
+import math
+import os
+from dataclasses import dataclass, field, fields, replace
+from typing import Any, Iterable, Mapping, Sequence
+
+import yaml
+
+NODE_NAME = "spindle_sim"
+DOF_NAMES = ("x", "y", "z", "theta_x", "theta_y")
+LOAD_NAMES = ("fx", "fy", "fz", "mx", "my")
+#: parameters every ROS 2 node has; accepted and ignored by the schema
+ROS_BUILTIN_PARAMETERS = ("use_sim_time", "start_type_description_service")
+
+
+class ConfigError(ValueError):
+    """A parameter is missing, of the wrong type or out of range. The message names it."""
+
+
+@dataclass(frozen=True)
+class ParamSpec:
+    """One parameter of the schema: type, default, unit, description and allowed range."""
+
+    name: str
+    kind: type  # float, int, bool, str, or list (of floats / strings)
+    default: Any
+    unit: str
+    description: str
+    low: float | None = None
+    high: float | None = None
+    choices: tuple[str, ...] = ()
+    length: int | None = None  # for lists of floats
+    read_only: bool = True  # False: may change while the node runs
+    low_open: bool = False  # low bound excluded
+
+    def allowed(self) -> str:
+        if self.choices:
+            return "one of " + ", ".join(self.choices)
+        if self.kind is bool:
+            return "true or false"
+        if self.kind is list and self.length:
+            return f"a list of {self.length} numbers"
+        if self.kind is list:
+            return "a non-empty list of names"
+        lo = "-inf" if self.low is None else f"{self.low:g}"
+        hi = "inf" if self.high is None else f"{self.high:g}"
+        what = "an integer" if self.kind is int else "a number"
+        return f"{what} in {'(' if self.low_open else '['}{lo}, {hi}]"
+
+
+# --- the schema -------------------------------------------------------------------------------
+_P = ParamSpec
+GLOBAL_SPECS: tuple[ParamSpec, ...] = (
+    _P("speed_rpm", float, 1000.0, "rpm", "spindle speed Ωs·60/2π about +Z_s", 0.0, 200000.0,
+       read_only=False),
+    _P("rotor.mass", float, 5.5, "kg", "rotor (disk + shaft) mass m", 0.0, 1e5, low_open=True),
+    _P("rotor.inertia_diametral", float, 0.05177, "kg·m²", "diametral moment of inertia I_d "
+       "about X_s / Y_s through the mass centre", 0.0, 1e5, low_open=True),
+    _P("rotor.inertia_polar", float, 0.0044, "kg·m²", "polar moment of inertia I_p about Z_s",
+       0.0, 1e5),
+    _P("rotor.gravity", list, [0.0, -9.81, 0.0], "m/s²", "gravity vector in X_s Y_s Z_s",
+       length=3),
+    _P("rotor.eccentricity_a", float, 0.0, "m", "mass-centre eccentricity μa (Eq 18)", -0.01, 0.01),
+    _P("rotor.eccentricity_b", float, 0.0, "m", "mass-centre eccentricity μb (Eq 18)", -0.01, 0.01),
+    _P("rotor.static_force", list, [0.0, 0.0, 0.0, 0.0, 0.0], "N, N·m",
+       "constant load [Fx, Fy, Fz, Mx, My] at the mass centre (e.g. a belt pull)", length=5),
+    _P("rotor.cutting_nose_position", float, 0.2105, "m",
+       "signed axial position of the cutting nose from the mass centre (where the cutting "
+       "wrench acts)", -10.0, 10.0),
+    _P("model.preload_equation", str, "consistent", "",
+       "preload contact angle from Eq 23: 'consistent' (axial force Nb·P·sin α_p) or 'paper' "
+       "(sin α_o as printed, reproduces the paper's tables)", choices=("consistent", "paper")),
+    _P("model.contact_model", str, "nonlinear", "",
+       "restoring force: 'nonlinear' ball forces (Eqs 25-32, 55-59) or 'quasi_linear' "
+       "K^cg(q)q + D^cg(q)q̇ (Eq 67)", choices=("nonlinear", "quasi_linear")),
+    _P("model.cage_rotation", bool, True, "",
+       "balls orbit with the cage (time-varying K^cg); false freezes them (standard K_std)"),
+    _P("model.coupling", str, "full", "",
+       "'full' K^cg, D^cg or 'diagonal' (K_inc, D_inc; quasi_linear dynamics and modal only)",
+       choices=("full", "diagonal")),
+    _P("model.load_exponent", float, 1.5, "", "Hertz load-deflection exponent n (1.5 for balls)",
+       1.0, 2.0),
+    _P("simulation.sample_rate", float, 25600.0, "Hz", "output sample rate", 1.0, 1e7,
+       low_open=True),
+    _P("simulation.steps_per_sample", int, 2, "", "RK4 steps per output sample", 1, 10000),
+    _P("simulation.initial_state", str, "equilibrium", "",
+       "start at the static 'equilibrium' under gravity and constant loads, or at 'zero'",
+       choices=("equilibrium", "zero")),
+    _P("simulation.max_ball_deformation", float, 1e-4, "m",
+       "divergence guard: a ball deformation S_j − S_o beyond this stops the run", 0.0, 1.0,
+       low_open=True),
+    _P("real_time_factor", float, 1.0, "", "simulated seconds per wall second; 0 = as fast "
+       "as possible", 0.0, 1000.0, read_only=False),
+    _P("publish_rate", float, 100.0, "Hz", "rate of the array messages", 0.1, 10000.0),
+    _P("publish_clock", bool, True, "", "publish simulation time on /clock"),
+    _P("max_cutting_force", float, 1e4, "N", "a cutting_force message with a larger force "
+       "magnitude is rejected", 0.0, 1e9, low_open=True, read_only=False),
+    _P("max_cutting_moment", float, 1e3, "N·m", "a cutting_force message with a larger moment "
+       "magnitude is rejected", 0.0, 1e9, low_open=True, read_only=False),
+    _P("bearings.names", list, ["left", "right"], "", "bearing names; each has "
+       "bearings.<name>.<field> parameters"),
+)
+
+BEARING_SPECS: tuple[ParamSpec, ...] = (
+    _P("position", float, None, "m", "signed axial position from the mass centre along Z_s "
+       "(right bearing +L_r, left −L_l)", -10.0, 10.0),
+    _P("ball_count", int, 16, "", "number of balls Nb", 3, 200),
+    _P("ball_diameter", float, 0.00794, "m", "ball diameter D_b", 0.0, 1.0, low_open=True),
+    _P("pitch_diameter", float, 0.054, "m", "ball-set pitch diameter d_m = 2 r_m", 0.0, 10.0,
+       low_open=True),
+    _P("inner_groove_radius", float, 0.00408, "m", "inner race groove curvature radius r_i",
+       0.0, 1.0, low_open=True),
+    _P("outer_groove_radius", float, 0.00461, "m", "outer race groove curvature radius r_o",
+       0.0, 1.0, low_open=True),
+    _P("contact_angle_deg", float, 15.0, "deg", "free (unloaded) contact angle α_o; must be 0 "
+       "when diametral_clearance sets it", 0.0, 89.0),
+    _P("diametral_clearance", float, 0.0, "m", "diametral clearance S_d; > 0 derives "
+       "α_o = arccos(1 − S_d/(2 S_o)) (Section 2.3)", 0.0, 0.01),
+    _P("preload", float, 100.0, "N", "axial preload F_a (Eqs 22-23)", 0.0, 1e6),
+    _P("youngs_modulus", float, 208e9, "Pa", "Young's modulus of balls and rings", 0.0, 1e13,
+       low_open=True),
+    _P("poisson_ratio", float, 0.3, "", "Poisson's ratio of balls and rings", 0.0, 0.5),
+    _P("hertz_constant", float, 0.0, "N/m^1.5", "load-deflection constant K̄ (Eq 24); 0 = from "
+       "Hertz point-contact theory", 0.0, 1e15),
+    _P("damping", float, 0.0, "N·s/m", "viscous damping per ball contact C_v (Eq 55)", 0.0, 1e8),
+)
+
+
+# --- the typed configuration -----------------------------------------------------------------
+@dataclass(frozen=True)
+class BearingConfig:
+    """One angular contact ball bearing (SI units; angles in degrees only in ``*_deg``)."""
+
+    name: str
+    position: float
+    ball_count: int = 16
+    ball_diameter: float = 0.00794
+    pitch_diameter: float = 0.054
+    inner_groove_radius: float = 0.00408
+    outer_groove_radius: float = 0.00461
+    contact_angle_deg: float = 15.0
+    diametral_clearance: float = 0.0
+    preload: float = 100.0
+    youngs_modulus: float = 208e9
+    poisson_ratio: float = 0.3
+    hertz_constant: float = 0.0
+    damping: float = 0.0
+
+
+@dataclass(frozen=True)
+class RotorConfig:
+    mass: float = 5.5
+    inertia_diametral: float = 0.05177
+    inertia_polar: float = 0.0044
+    gravity: tuple[float, float, float] = (0.0, -9.81, 0.0)
+    eccentricity_a: float = 0.0
+    eccentricity_b: float = 0.0
+    static_force: tuple[float, float, float, float, float] = (0.0, 0.0, 0.0, 0.0, 0.0)
+    cutting_nose_position: float = 0.2105
+
+
+@dataclass(frozen=True)
+class ModelOptions:
+    preload_equation: str = "consistent"
+    contact_model: str = "nonlinear"
+    cage_rotation: bool = True
+    coupling: str = "full"
+    load_exponent: float = 1.5
+
+
+@dataclass(frozen=True)
+class SimulationConfig:
+    sample_rate: float = 25600.0
+    steps_per_sample: int = 2
+    initial_state: str = "equilibrium"
+    max_ball_deformation: float = 1e-4
+
+    @property
+    def step(self) -> float:
+        """Integrator step h = 1/(sample_rate·steps_per_sample), s."""
+        return 1.0 / (self.sample_rate * self.steps_per_sample)
+
+
+@dataclass(frozen=True)
+class TwinConfig:
+    """Settings of the ROS 2 node (ignored by the offline CLIs)."""
+
+    real_time_factor: float = 1.0
+    publish_rate: float = 100.0
+    publish_clock: bool = True
+    max_cutting_force: float = 1e4
+    max_cutting_moment: float = 1e3
+
+
+def _default_bearings() -> tuple[BearingConfig, ...]:
+    return (BearingConfig("left", -0.0875), BearingConfig("right", 0.174))
+
+
+@dataclass(frozen=True)
+class SpindleConfig:
+    """The whole configuration. Defaults: the grinding spindle of Table 6."""
+
+    speed_rpm: float = 1000.0
+    rotor: RotorConfig = field(default_factory=RotorConfig)
+    bearings: tuple[BearingConfig, ...] = field(default_factory=_default_bearings)
+    model: ModelOptions = field(default_factory=ModelOptions)
+    simulation: SimulationConfig = field(default_factory=SimulationConfig)
+    twin: TwinConfig = field(default_factory=TwinConfig)
+
+    def bearing(self, name: str) -> BearingConfig:
+        for b in self.bearings:
+            if b.name == name:
+                return b
+        raise ConfigError(f"no bearing named '{name}': bearings.names is "
+                          f"{[b.name for b in self.bearings]}")
+
+    def with_parameters(self, **overrides: Any) -> "SpindleConfig":
+        """A copy with flat parameters replaced, e.g. ``{'bearings.left.preload': 70.0}``."""
+        flat = to_parameters(self)
+        flat.update(overrides)
+        return parse_parameters(flat)
+
+
+_SECTIONS = {"rotor": "rotor", "model": "model", "simulation": "simulation"}
+_TWIN = ("real_time_factor", "publish_rate", "publish_clock", "max_cutting_force",
+         "max_cutting_moment")
+
+
+def global_spec(name: str) -> ParamSpec | None:
+    for s in GLOBAL_SPECS:
+        if s.name == name:
+            return s
+    return None
+
+
+def bearing_spec(field_name: str) -> ParamSpec | None:
+    for s in BEARING_SPECS:
+        if s.name == field_name:
+            return s
+    return None
+
+
+def specs_for(names: Sequence[str]) -> list[ParamSpec]:
+    """Every parameter spec (global and per bearing) for the given bearing names, with full
+    dotted names and the defaults of the embedded configuration."""
+    out = list(GLOBAL_SPECS)
+    defaults = {b.name: b for b in _default_bearings()}
+    for n in names:
+        base = defaults.get(n)
+        for s in BEARING_SPECS:
+            default = getattr(base, s.name) if base is not None else s.default
+            out.append(replace(s, name=f"bearings.{n}.{s.name}", default=default))
+    return out
+
+
+# --- validation ------------------------------------------------------------------------------
+def _check(spec: ParamSpec, name: str, value: Any) -> Any:
+    def bad(why: str = "") -> ConfigError:
+        return ConfigError(f"parameter '{name}' = {value!r}: must be {spec.allowed()}"
+                           + (f" ({why})" if why else ""))
+
+    if spec.kind is bool:
+        if isinstance(value, bool):
+            return value
+        raise bad()
+    if spec.kind is str:
+        if not isinstance(value, str) or value not in spec.choices:
+            raise bad()
+        return value
+    if spec.kind is list:
+        if not isinstance(value, (list, tuple)) or len(value) == 0:
+            raise bad()
+        if spec.length is None:  # list of names
+            if not all(isinstance(v, str) and v for v in value):
+                raise bad()
+            if len(set(value)) != len(value):
+                raise bad("names repeat")
+            return tuple(value)
+        if len(value) != spec.length or not all(
+                isinstance(v, (int, float)) and not isinstance(v, bool) for v in value):
+            raise bad()
+        vals = tuple(float(v) for v in value)
+        if not all(math.isfinite(v) for v in vals):
+            raise bad("not finite")
+        return vals
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        raise bad()
+    if spec.kind is int:
+        if isinstance(value, float) and not value.is_integer():
+            raise bad()
+        value = int(value)
+    else:
+        value = float(value)
+        if not math.isfinite(value):
+            raise bad()
+    if spec.low is not None and (value < spec.low or (spec.low_open and value == spec.low)):
+        raise bad()
+    if spec.high is not None and value > spec.high:
+        raise bad()
+    return value
+
+
+def validate_parameter(name: str, value: Any, bearing_names: Sequence[str]) -> Any:
+    """Check one flat parameter; returns its normalised value or raises ConfigError."""
+    spec = global_spec(name)
+    if spec is None and name.startswith("bearings."):
+        parts = name.split(".")
+        if len(parts) == 3 and parts[1] in bearing_names:
+            spec = bearing_spec(parts[2])
+    if spec is None:
+        raise ConfigError(f"unknown parameter '{name}'")
+    return _check(spec, name, value)
+
+
+def parse_parameters(params: Mapping[str, Any]) -> SpindleConfig:
+    """Flat ``{dotted name: value}`` → validated :class:`SpindleConfig`.
+
+    Absent parameters take the schema defaults, except ``bearings.<name>.position``, which every
+    bearing must give (bearings not named in the embedded default have no default position).
+    """
+    params = {k: v for k, v in params.items()
+              if k not in ROS_BUILTIN_PARAMETERS and not k.startswith("qos_overrides.")}
+    names = params.get("bearings.names", list(GLOBAL_SPECS[-1].default))
+    names = _check(global_spec("bearings.names"), "bearings.names", names)
+    vals = {k: validate_parameter(k, v, names) for k, v in params.items()}
+
+    def get(name: str) -> Any:
+        if name in vals:
+            return vals[name]
+        return global_spec(name).default
+
+    defaults = {b.name: b for b in _default_bearings()}
+    bearings = []
+    for n in names:
+        kw = {}
+        for s in BEARING_SPECS:
+            key = f"bearings.{n}.{s.name}"
+            if key in vals:
+                kw[s.name] = vals[key]
+            elif n in defaults:
+                kw[s.name] = getattr(defaults[n], s.name)
+            elif s.default is None:
+                raise ConfigError(f"parameter '{key}' is missing: must be {s.allowed()}")
+            else:
+                kw[s.name] = s.default
+        b = BearingConfig(name=n, **kw)
+        _check_bearing(b)
+        bearings.append(b)
+
+    def section(cls, prefix):
+        return cls(**{f.name: get(f"{prefix}.{f.name}") for f in fields(cls)})
+
+    cfg = SpindleConfig(
+        speed_rpm=get("speed_rpm"),
+        rotor=section(RotorConfig, "rotor"),
+        bearings=tuple(bearings),
+        model=section(ModelOptions, "model"),
+        simulation=section(SimulationConfig, "simulation"),
+        twin=TwinConfig(**{n: get(n) for n in _TWIN}),
+    )
+    if cfg.model.coupling == "diagonal" and cfg.model.contact_model == "nonlinear":
+        raise ConfigError("parameter 'model.coupling' = 'diagonal': needs "
+                          "model.contact_model = quasi_linear (the nonlinear ball forces have "
+                          "no diagonal variant)")
+    positions = [b.position for b in bearings]
+    if len(bearings) < 2 or max(positions) - min(positions) <= 0.0:
+        raise ConfigError("parameter 'bearings.names' = "
+                          f"{list(names)!r}: need at least two bearings at different positions "
+                          "to carry a rigid rotor")
+    return cfg
+
+
+def _check_bearing(b: BearingConfig) -> None:
+    key = f"bearings.{b.name}"
+    so = b.inner_groove_radius + b.outer_groove_radius - b.ball_diameter
+    if so <= 0.0:
+        raise ConfigError(f"parameter '{key}.outer_groove_radius' = {b.outer_groove_radius!r}: "
+                          f"r_i + r_o must exceed the ball diameter {b.ball_diameter!r} m "
+                          "(total curvature B > 0)")
+    if b.inner_groove_radius < b.ball_diameter / 2 or b.outer_groove_radius < b.ball_diameter / 2:
+        raise ConfigError(f"parameter '{key}.inner_groove_radius' = {b.inner_groove_radius!r}: "
+                          "groove radii must be at least half the ball diameter")
+    if b.pitch_diameter <= b.ball_diameter:
+        raise ConfigError(f"parameter '{key}.pitch_diameter' = {b.pitch_diameter!r}: must "
+                          f"exceed the ball diameter {b.ball_diameter!r} m")
+    if b.diametral_clearance > 0.0:
+        if b.contact_angle_deg != 0.0:
+            raise ConfigError(f"parameter '{key}.contact_angle_deg' = {b.contact_angle_deg!r}: "
+                              "must be 0 when diametral_clearance sets the free contact angle")
+        if b.diametral_clearance >= 4.0 * so:
+            raise ConfigError(f"parameter '{key}.diametral_clearance' = "
+                              f"{b.diametral_clearance!r}: must be below 4·S_o = {4 * so:g} m")
+
+
+# --- files and overrides ---------------------------------------------------------------------
+def flatten(tree: Mapping[str, Any], prefix: str = "") -> dict[str, Any]:
+    """Nested mapping → flat dotted names, as ROS 2 reads a parameters file."""
+    out: dict[str, Any] = {}
+    for k, v in tree.items():
+        key = f"{prefix}{k}"
+        if isinstance(v, Mapping):
+            out.update(flatten(v, key + "."))
+        else:
+            out[key] = v
+    return out
+
+
+def read_params_file(path: str | os.PathLike, node_name: str = NODE_NAME) -> dict[str, Any]:
+    """The flat parameters of ``node_name`` (or the ``/**`` wildcard) in a ROS 2 params file."""
+    try:
+        with open(path, encoding="utf-8") as f:
+            doc = yaml.safe_load(f)
+    except OSError as e:
+        raise ConfigError(f"cannot read parameters file '{path}': {e.strerror}") from None
+    except yaml.YAMLError as e:
+        raise ConfigError(f"parameters file '{path}' is not valid YAML: {e}") from None
+    return params_from_document(doc, f"parameters file '{path}'", node_name)
+
+
+def params_from_document(doc: Any, where: str, node_name: str = NODE_NAME) -> dict[str, Any]:
+    if not isinstance(doc, Mapping):
+        raise ConfigError(f"{where}: expected '{node_name}: ros__parameters: ...'")
+    flat: dict[str, Any] = {}
+    found = False
+    for key in ("/**", node_name, "/" + node_name):
+        node = doc.get(key)
+        if isinstance(node, Mapping) and isinstance(node.get("ros__parameters"), Mapping):
+            flat.update(flatten(node["ros__parameters"]))
+            found = True
+    if not found:
+        raise ConfigError(f"{where}: no '{node_name}: ros__parameters:' section")
+    return flat
+
+
+def parse_override(text: str) -> tuple[str, Any]:
+    """``NAME:=VALUE`` (the ``ros2 run ... -p`` syntax; VALUE is YAML) → (name, value)."""
+    if ":=" not in text:
+        raise ConfigError(f"parameter override '{text}': expected NAME:=VALUE")
+    name, raw = text.split(":=", 1)
+    try:
+        value = yaml.safe_load(raw) if raw.strip() else raw
+    except yaml.YAMLError:
+        value = raw
+    return name.strip(), value
+
+
+def load_config(path: str | os.PathLike | None = None,
+                overrides: Iterable[str] = ()) -> SpindleConfig:
+    """Read a params file (None: the embedded default) and apply ``NAME:=VALUE`` overrides."""
+    flat = read_params_file(path) if path is not None else {}
+    for text in overrides:
+        name, value = parse_override(text)
+        flat[name] = value
+    return parse_parameters(flat)
+
+
+def to_parameters(cfg: SpindleConfig) -> dict[str, Any]:
+    """The flat parameters that reproduce ``cfg`` (lists for vectors)."""
+    flat: dict[str, Any] = {"speed_rpm": cfg.speed_rpm}
+    for prefix in _SECTIONS:
+        sec = getattr(cfg, prefix)
+        for f in fields(sec):
+            v = getattr(sec, f.name)
+            flat[f"{prefix}.{f.name}"] = list(v) if isinstance(v, tuple) else v
+    for n in _TWIN:
+        flat[n] = getattr(cfg.twin, n)
+    flat["bearings.names"] = [b.name for b in cfg.bearings]
+    for b in cfg.bearings:
+        for f in fields(b):
+            if f.name != "name":
+                flat[f"bearings.{b.name}.{f.name}"] = getattr(b, f.name)
+    return flat
+
+
+def unflatten(flat: Mapping[str, Any]) -> dict[str, Any]:
+    tree: dict[str, Any] = {}
+    for k, v in flat.items():
+        node = tree
+        parts = k.split(".")
+        for p in parts[:-1]:
+            node = node.setdefault(p, {})
+        node[parts[-1]] = v
+    return tree
+
+
+def to_yaml(cfg: SpindleConfig, node_name: str = NODE_NAME) -> str:
+    """``cfg`` as a ROS 2 parameters file (what the node publishes on ``spindle_config``)."""
+    doc = {node_name: {"ros__parameters": unflatten(to_parameters(cfg))}}
+    return yaml.safe_dump(doc, sort_keys=False)
+
+
+def config_from_yaml(text: str, node_name: str = NODE_NAME) -> SpindleConfig:
+    """Inverse of :func:`to_yaml` (e.g. a recorded ``spindle_config`` message)."""
+    try:
+        doc = yaml.safe_load(text)
+    except yaml.YAMLError as e:
+        raise ConfigError(f"configuration text is not valid YAML: {e}") from None
+    return parse_parameters(params_from_document(doc, "configuration text", node_name))
+
+
+def shipped_config(name: str) -> str:
+    """Path of a configuration shipped with the package (``grinding_spindle.yaml``, ...):
+    the ament share directory on a ROS 2 install, else the source tree's ``config/``."""
+    here = os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "config")
+    candidates = [os.path.join(here, name)]
+    try:
+        from ament_index_python.packages import get_package_share_directory
+
+        candidates.insert(0, os.path.join(get_package_share_directory("rotor_bearing_sim"),
+                                          "config", name))
+    except Exception:  # noqa: BLE001 - ament index absent or package not installed by colcon
+        pass
+    for c in candidates:
+        if os.path.exists(c):
+            return c
+    raise ConfigError(f"no shipped configuration '{name}' (looked in {candidates})")

@@ -1,0 +1,16 @@
+"""The ROS-free model core: bearings, rotor, static equilibrium, modal analysis, dynamics,
+spectra. Import it in a notebook::
+
+    from rotor_bearing_sim.config import load_config
+    from rotor_bearing_sim.model import Rotor, modal_analysis
+    rotor = Rotor(load_config())          # the embedded grinding spindle (Table 6)
+    modal_analysis(rotor, 1000.0).frequencies_hz
+"""
+from .bearing import Bearing, CharacteristicFrequencies
+from .equilibrium import EquilibriumError, bearing_displacement, static_equilibrium
+from .modal import ModalResults, campbell, eq68_frequencies, modal_analysis
+from .rotor import Rotor, shaft_speed
+
+__all__ = ["Bearing", "CharacteristicFrequencies", "EquilibriumError", "ModalResults", "Rotor",
+           "bearing_displacement", "campbell", "eq68_frequencies", "modal_analysis",
+           "shaft_speed", "static_equilibrium"]

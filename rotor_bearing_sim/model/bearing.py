@@ -1,0 +1,154 @@
+"""An angular contact ball bearing: geometry, Hertz constant, preload, kinematics, and its
+load, stiffness K^b and damping D^b through the compiled kernel (:mod:`.kernel`).
+
+Frames, signs and the meaning of a load follow CONVENTIONS.md: F^b is the load the shaft's motion
+produces on the outer ring, in X_s Y_s Z_s, as [Fx, Fy, Fz, Mx, My] (N, N·m).
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.optimize import brentq
+
+from ..config import BearingConfig, ModelOptions
+from . import kernel
+from .hertz import combined_constant, raceway_constants
+
+
+@dataclass(frozen=True)
+class CharacteristicFrequencies:
+    """Bearing defect frequencies at one shaft speed, Hz (CONVENTIONS.md)."""
+
+    shaft: float  # f_s
+    cage: float  # f_c = f_s/2 (1 − D_b cos α_o / d_m)
+    bpfo: float  # f_o = Nb f_c, outer-race ball pass (variable compliance)
+    bpfi: float  # Nb (f_s − f_c)
+    bsf: float  # d_m/(2 D_b) f_s (1 − (D_b cos α_o / d_m)²)
+
+    def as_dict(self) -> dict[str, float]:
+        return {"f_s": self.shaft, "f_c": self.cage, "f_o": self.bpfo, "bpfi": self.bpfi,
+                "bsf": self.bsf}
+
+
+class Bearing:
+    """One bearing built from its configuration; immutable.
+
+    Attributes (SI): ``free_contact_angle`` α_o (rad), ``unloaded_distance`` S_o = B D_b,
+    ``hertz_constant`` K̄ (N/m^n), ``preload_contact_angle`` α_p (rad), ``preload_deflection``
+    w_o (m), ``cage_ratio`` Ωc/Ωs, ``params`` (the kernel's parameter vector).
+    """
+
+    def __init__(self, config: BearingConfig, options: ModelOptions = ModelOptions()):
+        self.config = config
+        self.name = config.name
+        self.position = config.position
+        self.exponent = options.load_exponent
+        db = config.ball_diameter
+        self.total_curvature = (config.inner_groove_radius + config.outer_groove_radius - db) / db
+        self.unloaded_distance = self.total_curvature * db
+        if config.diametral_clearance > 0.0:  # Section 2.3
+            self.free_contact_angle = math.acos(
+                1.0 - config.diametral_clearance / (2.0 * self.unloaded_distance))
+        else:
+            self.free_contact_angle = math.radians(config.contact_angle_deg)
+        if config.hertz_constant > 0.0:
+            self.hertz_constant = config.hertz_constant
+        else:
+            k_i, k_o = raceway_constants(db, config.pitch_diameter, config.inner_groove_radius,
+                                         config.outer_groove_radius, self.free_contact_angle,
+                                         config.youngs_modulus, config.poisson_ratio)
+            self.hertz_constant = combined_constant(k_i, k_o, self.exponent)
+        self.preload_equation = options.preload_equation
+        self.preload_contact_angle = self._preload_angle(config.preload)
+        self.preload_deflection = self.unloaded_distance * math.sin(
+            self.preload_contact_angle - self.free_contact_angle) / math.cos(
+            self.preload_contact_angle)  # Eq 22
+        self.cage_ratio = 0.5 * (1.0 - db * math.cos(self.free_contact_angle)
+                                 / config.pitch_diameter)
+        nb = config.ball_count
+        p = np.zeros(kernel.N_PARAMS)
+        p[kernel.P_RM] = config.pitch_diameter / 2.0
+        p[kernel.P_SO] = self.unloaded_distance
+        p[kernel.P_SA0] = self.unloaded_distance * math.sin(self.free_contact_angle)
+        p[kernel.P_SR0] = self.unloaded_distance * math.cos(self.free_contact_angle)
+        p[kernel.P_WO] = self.preload_deflection
+        p[kernel.P_KBAR] = self.hertz_constant
+        p[kernel.P_N] = self.exponent
+        p[kernel.P_CV] = config.damping
+        p[kernel.P_NB] = nb
+        p[kernel.P_CSTEP] = math.cos(2.0 * math.pi / nb)
+        p[kernel.P_SSTEP] = math.sin(2.0 * math.pi / nb)
+        p[kernel.P_POS] = config.position
+        p[kernel.P_CAGE] = self.cage_ratio
+        p.setflags(write=False)
+        self.params = p
+
+    def _preload_angle(self, preload: float) -> float:
+        """α_p from Eq 23 (option 'paper': sin α_o as printed; default: sin α_p)."""
+        a0 = self.free_contact_angle
+        if preload <= 0.0:
+            return a0
+        so, kbar, n, nb = (self.unloaded_distance, self.hertz_constant, self.exponent,
+                           self.config.ball_count)
+        paper = self.preload_equation == "paper"
+
+        def residual(ap: float) -> float:
+            delta = so * (math.cos(a0) / math.cos(ap) - 1.0)
+            return kbar * nb * delta ** n * (math.sin(a0) if paper else math.sin(ap)) - preload
+
+        hi = math.radians(89.9)
+        if residual(hi) < 0.0:
+            raise ValueError(f"bearing '{self.name}': preload {preload} N cannot be carried")
+        if paper and a0 == 0.0:
+            raise ValueError(f"bearing '{self.name}': preload_equation 'paper' needs a free "
+                             "contact angle above 0 (sin α_o = 0 carries no axial load)")
+        return brentq(residual, a0, hi, xtol=1e-15, rtol=1e-15)
+
+    # --- kinematics -------------------------------------------------------------------------
+    def frequencies(self, speed_rpm: float) -> CharacteristicFrequencies:
+        f_s = speed_rpm / 60.0
+        f_c = self.cage_ratio * f_s
+        nb = self.config.ball_count
+        g = self.config.ball_diameter * math.cos(self.free_contact_angle) / self.config.pitch_diameter
+        bsf = self.config.pitch_diameter / (2.0 * self.config.ball_diameter) * f_s * (1.0 - g * g)
+        return CharacteristicFrequencies(f_s, f_c, nb * f_c, nb * (f_s - f_c), bsf)
+
+    # --- loads ------------------------------------------------------------------------------
+    def load(self, qb, qdb=None, cage_angle: float = 0.0, cage_rate: float = 0.0) -> np.ndarray:
+        """F^b on the outer ring (5: N, N·m) at bearing displacement q^b (m, rad), velocity
+        q̇^b (m/s, rad/s; default 0), cage angle ψc (rad) and cage rate dψc/dt (rad/s)."""
+        return self.evaluate(qb, qdb, cage_angle, cage_rate)[0]
+
+    def stiffness(self, qb, cage_angle: float = 0.0) -> np.ndarray:
+        """K^b = ∂F_e^b/∂q^b (5×5, SI) at q^b and cage angle ψc."""
+        return self.evaluate(qb, None, cage_angle)[1]
+
+    def damping(self, qb, cage_angle: float = 0.0) -> np.ndarray:
+        """D^b = ∂F_d^b/∂q̇^b (5×5, SI) at q^b and cage angle ψc."""
+        return self.evaluate(qb, None, cage_angle)[2]
+
+    def evaluate(self, qb, qdb=None, cage_angle: float = 0.0, cage_rate: float = 0.0):
+        """(F^b, K^b, D^b, max ball deformation δ_max in m) in one kernel call."""
+        qb = np.ascontiguousarray(qb, dtype=float)
+        qdb = np.zeros(5) if qdb is None else np.ascontiguousarray(qdb, dtype=float)
+        f = np.empty(5)
+        k = np.empty((5, 5))
+        d = np.empty((5, 5))
+        dmax = kernel.bearing_load(self.params, qb, qdb, math.cos(cage_angle),
+                                   math.sin(cage_angle), cage_rate, f, k, d, True)
+        return f, k, d, dmax
+
+    def ball_states(self, qb, cage_angle: float = 0.0) -> dict[str, np.ndarray]:
+        """Per ball: ``angle`` ψ_j (rad), ``distance`` S_j (m), ``deformation`` δ_j (m),
+        ``contact_angle`` α_j (rad), ``load`` P_j (N), ``in_contact`` (bool)."""
+        out = np.empty((self.config.ball_count, 5))
+        kernel.ball_states(self.params, np.ascontiguousarray(qb, dtype=float),
+                           math.cos(cage_angle), math.sin(cage_angle), out)
+        return {"angle": out[:, 0], "distance": out[:, 1], "deformation": out[:, 2],
+                "contact_angle": out[:, 3], "load": out[:, 4], "in_contact": out[:, 2] > 0.0}
+
+    def preload_load(self) -> np.ndarray:
+        """F^b(0): the constant preload reaction at q^b = 0 (5, N and N·m)."""
+        return self.load(np.zeros(5))

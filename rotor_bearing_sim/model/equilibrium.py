@@ -1,0 +1,101 @@
+"""Static equilibrium by Newton's method with the analytic Jacobian (K^b, K^cg).
+
+Two problems: one bearing carrying a given load (find q^b with F^b(q^b) = L), and the rotor under
+its constant loads (find q with Σ T_bᵀ[F_b(T_b q) − F_b(0)] = m g + static force + extra).
+The step is damped (Levenberg–Marquardt) so that a bearing with no stiffness at the start
+(no preload, clearance) still converges.
+"""
+from __future__ import annotations
+
+from typing import Callable
+
+import numpy as np
+
+from .bearing import Bearing
+from .rotor import Rotor
+
+
+class EquilibriumError(RuntimeError):
+    """No static equilibrium: Newton did not converge, or a ball would be crushed."""
+
+
+def _newton(residual: Callable[[np.ndarray], tuple[np.ndarray, np.ndarray, float]],
+            x0: np.ndarray, weights: np.ndarray, k_ref: float, tol: float, max_deformation: float,
+            what: str, max_iter: int = 200) -> np.ndarray:
+    """Solve r(x) = 0; ``residual`` returns (r, J = ∂r/∂x, δ_max). ``weights`` scales the
+    residual's entries to force units, ``k_ref`` is a reference stiffness for damping steps."""
+    x = np.array(x0, dtype=float)
+    r, jac, _ = residual(x)
+    norm = np.linalg.norm(r * weights)
+    lam = 0.0
+    scale = k_ref * np.diag(1.0 / weights ** 2)
+    for _ in range(max_iter):
+        if norm <= tol:
+            return x
+        for _ in range(60):
+            try:
+                step = np.linalg.solve(jac + lam * scale, -r)
+            except np.linalg.LinAlgError:
+                step = None
+            if step is not None and np.all(np.isfinite(step)):
+                trial = x + step
+                r_t, jac_t, dmax = residual(trial)
+                norm_t = np.linalg.norm(r_t * weights)
+                if np.isfinite(norm_t) and norm_t < norm:
+                    x, r, jac, norm = trial, r_t, jac_t, norm_t
+                    lam = 0.0 if lam < 1e-12 else lam / 10.0
+                    break
+            lam = 1e-9 if lam == 0.0 else lam * 10.0
+        else:
+            break
+    r, _, dmax = residual(x)
+    if dmax > max_deformation:
+        raise EquilibriumError(f"{what}: no equilibrium before a ball is crushed (deformation "
+                               f"{dmax:.3g} m > {max_deformation:.3g} m)")
+    if np.linalg.norm(r * weights) > tol:
+        raise EquilibriumError(f"{what}: Newton did not converge (residual "
+                               f"{np.linalg.norm(r * weights):.3g} N)")
+    return x
+
+
+def _weights(pitch_radius: float) -> np.ndarray:
+    # moments weigh as forces at the pitch radius
+    return np.array([1.0, 1.0, 1.0, 1.0 / pitch_radius, 1.0 / pitch_radius])
+
+
+def bearing_displacement(bearing: Bearing, load, cage_angle: float = 0.0,
+                         max_deformation: float = 1e-4) -> np.ndarray:
+    """q^b (m, rad) at which the bearing's elastic load F^b(q^b) equals ``load`` (5: N, N·m,
+    bearing frame), at cage angle ψc (rad). Raises :class:`EquilibriumError`."""
+    target = np.asarray(load, dtype=float)
+    rm = bearing.config.pitch_diameter / 2.0
+
+    def residual(qb):
+        f, k, _, dmax = bearing.evaluate(qb, None, cage_angle)
+        return f - target, k, dmax
+
+    k_ref = bearing.config.ball_count * bearing.hertz_constant * 1e-3  # δ ≈ 1 µm
+    tol = 1e-10 * (np.linalg.norm(target) + np.linalg.norm(bearing.preload_load()) + 1.0)
+    return _newton(residual, np.zeros(5), _weights(rm), k_ref, tol, max_deformation,
+                   f"bearing '{bearing.name}' under load {target.tolist()}")
+
+
+def static_equilibrium(rotor: Rotor, extra_load=None, shaft_angle: float = 0.0) -> np.ndarray:
+    """q (m, rad) at which the bearings carry the rotor's static load (gravity + static force)
+    plus ``extra_load`` (5, generalised at the mass centre), at shaft angle φs."""
+    target = rotor.static_load()
+    if extra_load is not None:
+        target = target + np.asarray(extra_load, dtype=float)
+
+    def residual(q):
+        res = rotor.evaluate(q, None, shaft_angle)
+        loads = res.loads - rotor.preload_loads
+        f = np.einsum("bji,bj->i", rotor.transformations, loads)
+        return f - target, rotor.assemble(res.stiffness), float(res.max_deformation.max())
+
+    rm = max(b.config.pitch_diameter for b in rotor.bearings) / 2.0
+    span = np.ptp([b.position for b in rotor.bearings])
+    k_ref = sum(b.config.ball_count * b.hertz_constant for b in rotor.bearings) * 1e-3
+    tol = 1e-10 * (np.linalg.norm(target) + 1.0)
+    return _newton(residual, np.zeros(5), _weights(max(rm, span)), k_ref, tol,
+                   rotor.config.simulation.max_ball_deformation, "rotor static equilibrium")

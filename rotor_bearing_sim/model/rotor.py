@@ -1,0 +1,138 @@
+"""The rigid rotor on its bearings: M and G (Eq 17), unbalance (Eq 18), static loads, and the
+bearing loads and K^cg, D^cg transferred to the mass centre (Eqs 52–53, 66).
+
+Generalised coordinates q = [x, y, z, θx, θy] at the mass centre (m, rad). A bearing at signed
+axial position L sees q^b = T(L) q; its load F^b acts on the mass centre as T(L)ᵀ F^b.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..config import SpindleConfig
+from . import kernel
+from .bearing import Bearing
+
+
+def shaft_speed(speed_rpm: float) -> float:
+    """Ωs = 2π·rpm/60, rad/s."""
+    return 2.0 * math.pi * speed_rpm / 60.0
+
+
+@dataclass(frozen=True)
+class BearingResult:
+    """Loads of every bearing at one state: ``loads`` (nb×5, total on the outer ring including
+    preload, N and N·m), ``stiffness`` K^b and ``damping`` D^b (nb×5×5), ``max_deformation``
+    (nb, m)."""
+
+    loads: np.ndarray
+    stiffness: np.ndarray
+    damping: np.ndarray
+    max_deformation: np.ndarray
+
+
+class Rotor:
+    """A rigid rotor-bearing assembly built from a :class:`SpindleConfig`."""
+
+    def __init__(self, config: SpindleConfig):
+        self.config = config
+        r = config.rotor
+        self.mass = r.mass
+        self.inertia_diametral = r.inertia_diametral
+        self.inertia_polar = r.inertia_polar
+        self.bearings = tuple(Bearing(b, config.model) for b in config.bearings)
+        self.bearing_names = tuple(b.name for b in self.bearings)
+        self.params = np.stack([b.params for b in self.bearings])  # nb × N_PARAMS
+        self.params.setflags(write=False)
+        self.transformations = np.stack([kernel.transformation(b.position)
+                                         for b in self.bearings])
+        self.cage_rotation = config.model.cage_rotation
+        self.preload_loads = np.stack([b.preload_load() for b in self.bearings])
+
+    # --- matrices and loads -----------------------------------------------------------------
+    def mass_matrix(self) -> np.ndarray:
+        """M = diag(m, m, m, I_d, I_d) (Eq 17)."""
+        m, i_d = self.mass, self.inertia_diametral
+        return np.diag([m, m, m, i_d, i_d])
+
+    def gyroscopic_matrix(self, speed_rpm: float) -> np.ndarray:
+        """G (Eq 17, 67): I_d θ̈x + Ωs I_p θ̇y = Mx, I_d θ̈y − Ωs I_p θ̇x = My."""
+        g = np.zeros((5, 5))
+        w = shaft_speed(speed_rpm) * self.inertia_polar
+        g[3, 4] = w
+        g[4, 3] = -w
+        return g
+
+    def unbalance_force(self, speed_rpm: float, shaft_angle: float) -> np.ndarray:
+        """F_u (Eq 18) at shaft angle φs (rad), N."""
+        w2m = self.mass * shaft_speed(speed_rpm) ** 2
+        ua, ub = self.config.rotor.eccentricity_a, self.config.rotor.eccentricity_b
+        c, s = math.cos(shaft_angle), math.sin(shaft_angle)
+        return np.array([w2m * (ua * c - ub * s), w2m * (ua * s + ub * c), 0.0, 0.0, 0.0])
+
+    def static_load(self) -> np.ndarray:
+        """Constant generalised load at the mass centre: m·g plus rotor.static_force (N, N·m)."""
+        f = np.array(self.config.rotor.static_force, dtype=float)
+        f[:3] += self.mass * np.asarray(self.config.rotor.gravity)
+        return f
+
+    def wrench_load(self, wrench, station: float | None = None) -> np.ndarray:
+        """T(L)ᵀ W: a wrench [Fx, Fy, Fz, Mx, My] applied at axial station L (default: the
+        cutting nose), as a generalised load at the mass centre."""
+        pos = self.config.rotor.cutting_nose_position if station is None else station
+        return kernel.transformation(pos).T @ np.asarray(wrench, dtype=float)[:5]
+
+    def cage_angles(self, shaft_angle: float) -> np.ndarray:
+        """ψc of each bearing for the integrated shaft angle φs (ψc = Ωc/Ωs · φs)."""
+        if not self.cage_rotation:
+            return np.zeros(len(self.bearings))
+        return self.params[:, kernel.P_CAGE] * shaft_angle
+
+    def cage_rates(self, speed_rpm: float) -> np.ndarray:
+        """dψc/dt of each bearing, rad/s (0 with the cage frozen)."""
+        if not self.cage_rotation:
+            return np.zeros(len(self.bearings))
+        return self.params[:, kernel.P_CAGE] * shaft_speed(speed_rpm)
+
+    def bearing_displacements(self, q) -> np.ndarray:
+        """q^b = T q for each bearing (nb×5)."""
+        return np.einsum("bij,j->bi", self.transformations, np.asarray(q, dtype=float))
+
+    def evaluate(self, q, qd=None, shaft_angle: float = 0.0, speed_rpm: float = 0.0
+                 ) -> BearingResult:
+        """Every bearing's load, K^b and D^b at mass-centre state (q, q̇) and shaft angle φs."""
+        qd = np.zeros(5) if qd is None else np.asarray(qd, dtype=float)
+        qb = self.bearing_displacements(q)
+        qdb = self.bearing_displacements(qd)
+        angles, rates = self.cage_angles(shaft_angle), self.cage_rates(speed_rpm)
+        res = [b.evaluate(qb[i], qdb[i], angles[i], rates[i])
+               for i, b in enumerate(self.bearings)]
+        return BearingResult(np.stack([r[0] for r in res]), np.stack([r[1] for r in res]),
+                             np.stack([r[2] for r in res]), np.array([r[3] for r in res]))
+
+    def assemble(self, per_bearing: np.ndarray, coupling: str = "full") -> np.ndarray:
+        """Σ_b T_bᵀ X_b T_b (Eqs 53, 66) from per-bearing 5×5 matrices; 'diagonal' keeps only
+        the diagonal of the sum (K_inc, D_inc)."""
+        total = sum(t.T @ x @ t for t, x in zip(self.transformations, per_bearing))
+        return np.diag(np.diag(total)) if coupling == "diagonal" else total
+
+    def stiffness_matrix(self, q, shaft_angle: float = 0.0, coupling: str = "full") -> np.ndarray:
+        """K^cg(q, ψc) at the mass centre (5×5, SI; Eq 53)."""
+        return self.assemble(self.evaluate(q, None, shaft_angle).stiffness, coupling)
+
+    def damping_matrix(self, q, shaft_angle: float = 0.0, coupling: str = "full") -> np.ndarray:
+        """D^cg(q, ψc) at the mass centre (5×5, SI; Eq 66)."""
+        return self.assemble(self.evaluate(q, None, shaft_angle).damping, coupling)
+
+    def restoring_force(self, q, qd=None, shaft_angle: float = 0.0, speed_rpm: float = 0.0
+                        ) -> np.ndarray:
+        """Σ_b T_bᵀ [F_b(T q, T q̇, ψc) − F_b(0)]: what the bearings push back on the shaft
+        with, beyond the internally balanced preload (N, N·m)."""
+        loads = self.evaluate(q, qd, shaft_angle, speed_rpm).loads - self.preload_loads
+        return np.einsum("bji,bj->i", self.transformations, loads)
+
+    def characteristic_frequencies(self, speed_rpm: float) -> dict[str, float]:
+        """f_s, f_c, f_o (BPFO), BPFI, BSF of the first bearing, Hz."""
+        return self.bearings[0].frequencies(speed_rpm).as_dict()
