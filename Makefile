@@ -21,7 +21,7 @@ $(STAMP): setup.py requirements/ros-pypi.txt requirements/test.txt
 	$(PYTHON) -m venv $(VENV)
 	$(BIN)/pip install -q --upgrade pip
 	$(BIN)/pip install -q -r requirements/ros-pypi.txt -r requirements/test.txt
-	$(BIN)/pip install -q -e .
+	$(BIN)/pip install -q -e . --config-settings editable_mode=compat
 	touch $(STAMP)
 
 demo: $(STAMP)

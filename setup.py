@@ -39,6 +39,7 @@ setup(
         "pyyaml",
         "matplotlib",
         "mcap",
+        "mcap-ros2-support",  # CDR decoding of recorded logs (spindle_fft)
         "zstandard",
         "lz4",
     ],

@@ -89,8 +89,6 @@ GLOBAL_SPECS: tuple[ParamSpec, ...] = (
     _P("model.coupling", str, "full", "",
        "'full' K^cg, D^cg or 'diagonal' (K_inc, D_inc; quasi_linear dynamics and modal only)",
        choices=("full", "diagonal")),
-    _P("model.load_exponent", float, 1.5, "", "Hertz load-deflection exponent n (1.5 for balls)",
-       1.0, 2.0),
     _P("simulation.sample_rate", float, 25600.0, "Hz", "output sample rate", 1.0, 1e7,
        low_open=True),
     _P("simulation.steps_per_sample", int, 2, "", "RK4 steps per output sample", 1, 10000),
@@ -176,7 +174,6 @@ class ModelOptions:
     contact_model: str = "nonlinear"
     cage_rotation: bool = True
     coupling: str = "full"
-    load_exponent: float = 1.5
 
 
 @dataclass(frozen=True)
@@ -338,7 +335,8 @@ def parse_parameters(params: Mapping[str, Any]) -> SpindleConfig:
     def get(name: str) -> Any:
         if name in vals:
             return vals[name]
-        return global_spec(name).default
+        default = global_spec(name).default
+        return tuple(default) if isinstance(default, list) else default
 
     defaults = {b.name: b for b in _default_bearings()}
     bearings = []
@@ -388,9 +386,12 @@ def _check_bearing(b: BearingConfig) -> None:
         raise ConfigError(f"parameter '{key}.outer_groove_radius' = {b.outer_groove_radius!r}: "
                           f"r_i + r_o must exceed the ball diameter {b.ball_diameter!r} m "
                           "(total curvature B > 0)")
-    if b.inner_groove_radius < b.ball_diameter / 2 or b.outer_groove_radius < b.ball_diameter / 2:
-        raise ConfigError(f"parameter '{key}.inner_groove_radius' = {b.inner_groove_radius!r}: "
-                          "groove radii must be at least half the ball diameter")
+    for groove in ("inner_groove_radius", "outer_groove_radius"):
+        radius = getattr(b, groove)
+        if radius <= b.ball_diameter / 2:
+            raise ConfigError(f"parameter '{key}.{groove}' = {radius!r}: must exceed half the "
+                              f"ball diameter {b.ball_diameter!r} m (a groove tighter than the "
+                              "ball has no Hertz contact)")
     if b.pitch_diameter <= b.ball_diameter:
         raise ConfigError(f"parameter '{key}.pitch_diameter' = {b.pitch_diameter!r}: must "
                           f"exceed the ball diameter {b.ball_diameter!r} m")

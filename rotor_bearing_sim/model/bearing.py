@@ -12,7 +12,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.optimize import brentq
 
-from ..config import BearingConfig, ModelOptions
+from ..config import BearingConfig, ConfigError, ModelOptions
 from . import kernel
 from .hertz import combined_constant, raceway_constants
 
@@ -44,7 +44,7 @@ class Bearing:
         self.config = config
         self.name = config.name
         self.position = config.position
-        self.exponent = options.load_exponent
+        self.exponent = kernel.HERTZ_EXPONENT
         db = config.ball_diameter
         self.total_curvature = (config.inner_groove_radius + config.outer_groove_radius - db) / db
         self.unloaded_distance = self.total_curvature * db
@@ -75,15 +75,14 @@ class Bearing:
         p[kernel.P_SR0] = self.unloaded_distance * math.cos(self.free_contact_angle)
         p[kernel.P_WO] = self.preload_deflection
         p[kernel.P_KBAR] = self.hertz_constant
-        p[kernel.P_N] = self.exponent
         p[kernel.P_CV] = config.damping
         p[kernel.P_NB] = nb
-        p[kernel.P_CSTEP] = math.cos(2.0 * math.pi / nb)
-        p[kernel.P_SSTEP] = math.sin(2.0 * math.pi / nb)
         p[kernel.P_POS] = config.position
         p[kernel.P_CAGE] = self.cage_ratio
         p.setflags(write=False)
         self.params = p
+        self.ring = kernel.ring_offsets(nb)
+        self.ring.setflags(write=False)
 
     def _preload_angle(self, preload: float) -> float:
         """α_p from Eq 23 (option 'paper': sin α_o as printed; default: sin α_p)."""
@@ -98,12 +97,14 @@ class Bearing:
             delta = so * (math.cos(a0) / math.cos(ap) - 1.0)
             return kbar * nb * delta ** n * (math.sin(a0) if paper else math.sin(ap)) - preload
 
+        if paper and a0 == 0.0:
+            raise ConfigError(f"parameter 'model.preload_equation' = 'paper': bearing "
+                              f"'{self.name}' has a preload but a free contact angle of 0 "
+                              "(sin α_o = 0 carries no axial load); use 'consistent'")
         hi = math.radians(89.9)
         if residual(hi) < 0.0:
-            raise ValueError(f"bearing '{self.name}': preload {preload} N cannot be carried")
-        if paper and a0 == 0.0:
-            raise ValueError(f"bearing '{self.name}': preload_equation 'paper' needs a free "
-                             "contact angle above 0 (sin α_o = 0 carries no axial load)")
+            raise ConfigError(f"parameter 'bearings.{self.name}.preload' = {preload!r}: cannot "
+                              "be carried (the contact angle would exceed 89.9°)")
         return brentq(residual, a0, hi, xtol=1e-15, rtol=1e-15)
 
     # --- kinematics -------------------------------------------------------------------------
@@ -133,21 +134,33 @@ class Bearing:
         """(F^b, K^b, D^b, max ball deformation δ_max in m) in one kernel call."""
         qb = np.ascontiguousarray(qb, dtype=float)
         qdb = np.zeros(5) if qdb is None else np.ascontiguousarray(qdb, dtype=float)
+        return self._call(qb, qdb, cage_angle, cage_rate)
+
+    def _call(self, qb, qdb, cage_angle, cage_rate):
         f = np.empty(5)
         k = np.empty((5, 5))
         d = np.empty((5, 5))
-        dmax = kernel.bearing_load(self.params, qb, qdb, math.cos(cage_angle),
-                                   math.sin(cage_angle), cage_rate, f, k, d, True)
-        return f, k, d, dmax
+        work = kernel.new_work(1, self.config.ball_count)
+        params, rings = self.params[None], self.ring[None]
+        kernel.bearing_load(params, rings, work, 0, qb, qdb, math.cos(cage_angle),
+                            math.sin(cage_angle), cage_rate, f, k, d, True)
+        return f, k, d, kernel.max_deformation(params, work, 0)
 
     def ball_states(self, qb, cage_angle: float = 0.0) -> dict[str, np.ndarray]:
         """Per ball: ``angle`` ψ_j (rad), ``distance`` S_j (m), ``deformation`` δ_j (m),
         ``contact_angle`` α_j (rad), ``load`` P_j (N), ``in_contact`` (bool)."""
         out = np.empty((self.config.ball_count, 5))
-        kernel.ball_states(self.params, np.ascontiguousarray(qb, dtype=float),
-                           math.cos(cage_angle), math.sin(cage_angle), out)
+        kernel.ball_states(self.params[None], self.ring[None], 0,
+                           np.ascontiguousarray(qb, dtype=float), math.cos(cage_angle),
+                           math.sin(cage_angle), out)
         return {"angle": out[:, 0], "distance": out[:, 1], "deformation": out[:, 2],
                 "contact_angle": out[:, 3], "load": out[:, 4], "in_contact": out[:, 2] > 0.0}
+
+    def potential_energy(self, qb, cage_angle: float = 0.0) -> float:
+        """Elastic energy stored in the ball contacts, Σ K̄ δ_j^{n+1}/(n+1) (J)."""
+        delta = np.maximum(self.ball_states(qb, cage_angle)["deformation"], 0.0)
+        return float(self.hertz_constant * np.sum(delta ** (self.exponent + 1.0))
+                     / (self.exponent + 1.0))
 
     def preload_load(self) -> np.ndarray:
         """F^b(0): the constant preload reaction at q^b = 0 (5, N and N·m)."""

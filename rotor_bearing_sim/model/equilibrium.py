@@ -31,7 +31,7 @@ def _newton(residual: Callable[[np.ndarray], tuple[np.ndarray, np.ndarray, float
     scale = k_ref * np.diag(1.0 / weights ** 2)
     for _ in range(max_iter):
         if norm <= tol:
-            return x
+            break
         for _ in range(60):
             try:
                 step = np.linalg.solve(jac + lam * scale, -r)

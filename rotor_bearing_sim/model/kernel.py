@@ -4,27 +4,33 @@ Everything that needs a bearing load, K^b or D^b — the integrator, the static 
 modal analysis and the published K^cg — calls :func:`bearing_load` here. Compiled with numba
 (nopython, cached).
 
-Per ball j at the fixed-frame angle ψ_j = ψc + 2π(j−1)/Nb (Eqs 26–29, CONVENTIONS.md):
+Per ball j at the fixed-frame angle ψ_j = ψc + φ_j, φ_j = 2π(j−1)/Nb (Eqs 26–29,
+CONVENTIONS.md):
 
     S_a = z + w_o + r_m(θx sin ψ_j − θy cos ψ_j) + S_o sin α_o,
     S_r = x cos ψ_j + y sin ψ_j + S_o cos α_o,
-    S_j = √(S_a² + S_r²),  δ_j = S_j − S_o,  P_j = K̄ δ_j^n  (δ_j > 0).
+    S_j = √(S_a² + S_r²),  δ_j = S_j − S_o,  P_j = K̄ δ_j^n  (δ_j > 0, else 0; n = 3/2).
 
 With g_r = ∂S_r/∂q^b, g_a = ∂S_a/∂q^b, e_j = cos α_j g_r + sin α_j g_a = ∇S_j and
 u_j = −sin α_j g_r + cos α_j g_a, the load on the outer ring (Eqs 30–31, 56–58) and its
 derivatives are
 
-    F^b = Σ (P_j + D_j) e_j,   D_j = C_v dS_j/dt  (Eq 55, the total derivative, Eq 63),
+    F^b = Σ (P_j + D_j) e_j,   D_j = C_v dS_j/dt  (Eq 55; the total derivative, with the
+                                                   cage-rotation term of Eq 63),
     K^b = ∂F_e/∂q^b = Σ [n P_j/δ_j e_j e_jᵀ + P_j/S_j u_j u_jᵀ]     (Appendix A, corrected),
     D^b = ∂F_d/∂q̇^b = C_v Σ e_j e_jᵀ                                  (Appendix B, corrected).
 
-The fixed-frame ball angle ψ_j equals the paper's Ω_c t + φ_j, so the rotating-frame algebra of
-Eqs 33–51 reduces to the expressions above. Ball angles are advanced by a rotation (one cos/sin
-pair per call, none per ball).
+The fixed-frame ball angle ψ_j is the paper's Ω_c t + φ_j, so the rotating-frame algebra of
+Eqs 33–51 reduces to the expressions above. Ball angles come from the cage angle by a rotation
+of the fixed offsets (cos φ_j, sin φ_j): one cos/sin pair per call, none per ball, and a ball
+loop without branches that the compiler vectorises.
 
-A bearing is described by a float64 parameter vector, indexed by the ``P_*`` constants.
+A bearing is a row of a float64 parameter array (columns: the ``P_*`` constants) and of a
+``rings`` array (2 × Nb per bearing: cos φ_j, sin φ_j).
 """
 from __future__ import annotations
+
+import math
 
 import numpy as np
 from numba import njit
@@ -36,114 +42,206 @@ P_SA0 = 2  # S_o sin α_o, m
 P_SR0 = 3  # S_o cos α_o, m
 P_WO = 4  # axial preload deflection w_o (Eq 22), m
 P_KBAR = 5  # load-deflection constant K̄ (Eq 24), N/m^n
-P_N = 6  # load exponent n
-P_CV = 7  # ball contact damping C_v, N·s/m
-P_NB = 8  # number of balls
-P_CSTEP = 9  # cos(2π/Nb)
-P_SSTEP = 10  # sin(2π/Nb)
-P_POS = 11  # signed axial position L from the mass centre, m
-P_CAGE = 12  # cage-to-shaft speed ratio Ωc/Ωs
-N_PARAMS = 13
+P_CV = 6  # ball contact damping C_v, N·s/m
+P_NB = 7  # number of balls
+P_POS = 8  # signed axial position L from the mass centre, m
+P_CAGE = 9  # cage-to-shaft speed ratio Ωc/Ωs
+N_PARAMS = 10
+
+#: load–deflection exponent n of a ball (point) contact, P = K̄ δ^n (Eq 29)
+HERTZ_EXPONENT = 1.5
+
+# IEEE semantics kept (no 'nnan'/'ninf'): the divergence guard must see NaN and infinity
+FASTMATH = {"contract", "arcp", "reassoc", "nsz", "afn"}
+# numpy error model: a float division is not guarded by a ZeroDivisionError branch, so the ball
+# loop vectorises (a zero S_j cannot occur: S_j ≥ S_o cos α_o − |x| ...; the guard sees NaN)
+JIT = {"cache": True, "error_model": "numpy"}
 
 
-@njit(cache=True)
-def _ball(p, qb, qdb, c, s, psid):
-    """Geometry of the ball at angle ψ (cos c, sin s): (S_r, S_a, S, dS/dt)."""
-    rm = p[P_RM]
-    sr = qb[0] * c + qb[1] * s + p[P_SR0]
-    sa = qb[2] + p[P_WO] + rm * (qb[3] * s - qb[4] * c) + p[P_SA0]
+def ring_offsets(ball_count: int) -> np.ndarray:
+    """(2, Nb): cos φ_j and sin φ_j of the ball offsets φ_j = 2π(j−1)/Nb."""
+    phi = 2.0 * math.pi * np.arange(ball_count) / ball_count
+    return np.ascontiguousarray(np.stack([np.cos(phi), np.sin(phi)]))
+
+
+def new_work(n_bearings: int, ball_count: int) -> np.ndarray:
+    """Per-ball deformations δ_j left by :func:`bearing_load` (n_bearings × Nb, m)."""
+    return np.zeros((n_bearings, ball_count))
+
+
+@njit(**JIT, fastmath=FASTMATH, inline="always")
+def _ball(c, s, x, y, z, tx, ty, rm, sa0, sr0, so, kbar):
+    """One ball at angle ψ (c = cos ψ, s = sin ψ): (S_r, S_a, S, δ, P) of Eqs 25–29, with
+    sa0 = S_o sin α_o + w_o and sr0 = S_o cos α_o."""
+    sr = x * c + y * s + sr0
+    sa = z + sa0 + rm * (tx * s - ty * c)
     big_s = np.sqrt(sr * sr + sa * sa)
-    # dS_r/dt and dS_a/dt: shaft velocity plus the cage-rotation term ψ̇ ∂/∂ψ (Eq 63)
-    dsr = qdb[0] * c + qdb[1] * s + psid * (-qb[0] * s + qb[1] * c)
-    dsa = qdb[2] + rm * (qdb[3] * s - qdb[4] * c) + psid * rm * (qb[3] * c + qb[4] * s)
-    dsdt = (sr * dsr + sa * dsa) / big_s
-    return sr, sa, big_s, dsdt
+    delta = big_s - so
+    dp = delta if delta > 0.0 else 0.0
+    return sr, sa, big_s, delta, kbar * dp * np.sqrt(dp)  # P = K̄ δ^{3/2}
 
 
-@njit(cache=True)
-def bearing_load(p, qb, qdb, cos_psi, sin_psi, psid, load, stiff, damp, want_matrices):
-    """Load on the outer ring of one bearing, and optionally K^b and D^b.
+@njit(**JIT, fastmath=FASTMATH, inline="always")
+def _bearing_sum(params, rings, work, b, x, y, z, tx, ty, vx, vy, vz, wx, wy, cos_psi, sin_psi,
+                 psid):
+    """Σ over the balls of bearing b of (P_j + D_j) e_j: the load on its outer ring (Fx, Fy,
+    Fz, Mx, My) at q^b = (x, y, z, tx, ty), q̇^b = (vx, ..., wy). Leaves δ_j in work[b]."""
+    rm = params[b, P_RM]
+    so = params[b, P_SO]
+    sa0 = params[b, P_SA0] + params[b, P_WO]
+    sr0 = params[b, P_SR0]
+    kbar = params[b, P_KBAR]
+    cv = params[b, P_CV]
+    fx = 0.0
+    fy = 0.0
+    fz = 0.0
+    mx = 0.0
+    my = 0.0
+    for j in range(int(params[b, P_NB])):  # no loop-carried state but the sums: vectorised
+        c = cos_psi * rings[b, 0, j] - sin_psi * rings[b, 1, j]
+        s = sin_psi * rings[b, 0, j] + cos_psi * rings[b, 1, j]
+        sr, sa, big_s, delta, pj = _ball(c, s, x, y, z, tx, ty, rm, sa0, sr0, so, kbar)
+        inv_s = 1.0 / big_s
+        ca = sr * inv_s
+        sn = sa * inv_s
+        # dS/dt = cos α dS_r/dt + sin α dS_a/dt, with the cage term ψ̇ ∂/∂ψ (Eq 63)
+        dsr = vx * c + vy * s + psid * (y * c - x * s)
+        dsa = vz + rm * (wx * s - wy * c) + psid * rm * (tx * c + ty * s)
+        contact = 1.0 if delta > 0.0 else 0.0
+        q_ball = pj + contact * cv * (ca * dsr + sn * dsa)
+        fr = q_ball * ca
+        fa = q_ball * sn
+        fx += fr * c
+        fy += fr * s
+        fz += fa
+        mx += fa * rm * s
+        my -= fa * rm * c
+        work[b, j] = delta
+    return fx, fy, fz, mx, my
 
-    p: parameter vector (``P_*``); qb, qdb: bearing displacement and velocity q^b, q̇^b (5, SI);
-    cos_psi, sin_psi: of the cage angle ψc (angle of ball 1), psid: dψc/dt (rad/s; 0 with the cage
+
+@njit(**JIT)
+def bearing_load(params, rings, work, b, qb, qdb, cos_psi, sin_psi, psid, load, stiff, damp,
+                 want_matrices):
+    """Load on the outer ring of bearing ``b``, and optionally K^b and D^b.
+
+    params: (nb, N_PARAMS) parameter vectors (``P_*``); rings: (nb, 2, ≥Nb) ball offsets;
+    work: (nb, ≥Nb), left holding each ball's deformation δ_j (m; read by
+    :func:`max_deformation`); qb, qdb: bearing displacement and velocity q^b, q̇^b (5; m, rad,
+    m/s, rad/s); cos_psi, sin_psi: of the cage angle ψc; psid: dψc/dt (rad/s; 0 with the cage
     frozen). Writes ``load`` (5: Fx, Fy, Fz, Mx, My, N and N·m, elastic + damping) and, if
-    ``want_matrices``, ``stiff`` = K^b (N/m ...) and ``damp`` = D^b (N·s/m ...), 5×5.
-    Returns the largest ball deformation max_j δ_j (m; negative if no ball touches).
+    ``want_matrices``, ``stiff`` = K^b and ``damp`` = D^b (5×5, SI).
     """
-    rm = p[P_RM]
-    so = p[P_SO]
-    kbar = p[P_KBAR]
-    n = p[P_N]
-    cv = p[P_CV]
-    nb = int(p[P_NB])
-    cstep = p[P_CSTEP]
-    sstep = p[P_SSTEP]
+    f = _bearing_sum(params, rings, work, b, qb[0], qb[1], qb[2], qb[3], qb[4], qdb[0], qdb[1],
+                     qdb[2], qdb[3], qdb[4], cos_psi, sin_psi, psid)
     for i in range(5):
-        load[i] = 0.0
+        load[i] = f[i]
     if want_matrices:
+        _matrices(params, rings, b, qb, cos_psi, sin_psi, stiff, damp)
+
+
+@njit(**JIT, fastmath=FASTMATH, inline="always")
+def rotor_load(params, rings, work, q, qd, trig, cage_rates, preload, loads):
+    """Σ_b T_bᵀ [F_b(T_b q, T_b q̇) − F_b(0)]: the bearings' load at the mass centre beyond the
+    balanced preload (5-tuple, N and N·m; the shaft receives its negative). loads[b] = F_b, the
+    total load on each outer ring. trig[1 + b] = (cos ψc, sin ψc) of bearing b; cage_rates[b] =
+    dψc/dt (rad/s)."""
+    g0 = 0.0
+    g1 = 0.0
+    g2 = 0.0
+    g3 = 0.0
+    g4 = 0.0
+    for b in range(params.shape[0]):
+        pos = params[b, P_POS]
+        f = _bearing_sum(params, rings, work, b, q[0] + pos * q[4], q[1] - pos * q[3], q[2],
+                         q[3], q[4], qd[0] + pos * qd[4], qd[1] - pos * qd[3], qd[2], qd[3],
+                         qd[4], trig[1 + b, 0], trig[1 + b, 1], cage_rates[b])
         for i in range(5):
-            for k in range(5):
-                stiff[i, k] = 0.0
-                damp[i, k] = 0.0
-    c = cos_psi
-    s = sin_psi
-    dmax = -1.0e300
-    e = np.empty(5)
-    u = np.empty(5)
-    for _ in range(nb):
-        sr, sa, big_s, dsdt = _ball(p, qb, qdb, c, s, psid)
-        delta = big_s - so
-        if delta > dmax:
-            dmax = delta
-        if delta > 0.0:
-            ca = sr / big_s
-            sa_ = sa / big_s
-            pj = kbar * delta ** n
-            q_total = pj + cv * dsdt
-            # e = ∇S = cos α g_r + sin α g_a ; g_r = [c, s, 0, 0, 0], g_a = [0, 0, 1, rm s, -rm c]
-            e[0] = ca * c
-            e[1] = ca * s
-            e[2] = sa_
-            e[3] = sa_ * rm * s
-            e[4] = -sa_ * rm * c
-            for i in range(5):
-                load[i] += q_total * e[i]
-            if want_matrices:
-                u[0] = -sa_ * c
-                u[1] = -sa_ * s
-                u[2] = ca
-                u[3] = ca * rm * s
-                u[4] = -ca * rm * c
-                kn = n * pj / delta
-                kg = pj / big_s
-                for i in range(5):
-                    for k in range(5):
-                        stiff[i, k] += kn * e[i] * e[k] + kg * u[i] * u[k]
-                        damp[i, k] += cv * e[i] * e[k]
-        # next ball: rotate (c, s) by 2π/Nb
-        c, s = c * cstep - s * sstep, s * cstep + c * sstep
+            loads[b, i] = f[i]
+        fx = f[0] - preload[b, 0]
+        fy = f[1] - preload[b, 1]
+        g0 += fx
+        g1 += fy
+        g2 += f[2] - preload[b, 2]
+        g3 += f[3] - preload[b, 3] - pos * fy  # T(L)ᵀ F: Mx − L Fy
+        g4 += f[4] - preload[b, 4] + pos * fx  # My + L Fx
+    return g0, g1, g2, g3, g4
+
+
+@njit(**JIT)
+def max_deformation(params, work, b):
+    """Largest ball deformation max_j δ_j (m) of bearing b's last :func:`bearing_load` call
+    (negative if no ball touches; NaN if the state was not finite)."""
+    dmax = work[b, 0]
+    for j in range(1, int(params[b, P_NB])):
+        d = work[b, j]
+        if d > dmax or d != d:
+            dmax = d
     return dmax
 
 
-@njit(cache=True)
-def ball_states(p, qb, cos_psi, sin_psi, out):
-    """Per-ball state at cage angle ψc: rows (ψ_j rad, S_j m, δ_j m, α_j rad, P_j N)."""
-    nb = int(p[P_NB])
-    c = cos_psi
-    s = sin_psi
-    zero = np.zeros(5)
-    for j in range(nb):
-        sr, sa, big_s, _ = _ball(p, qb, zero, c, s, 0.0)
-        delta = big_s - p[P_SO]
-        out[j, 0] = np.arctan2(s, c)
+@njit(**JIT)
+def _matrices(params, rings, b, qb, cos_psi, sin_psi, stiff, damp):
+    """K^b = Σ [n P/δ e eᵀ + P/S u uᵀ] and D^b = C_v Σ e eᵀ over the balls in contact."""
+    rm = params[b, P_RM]
+    so = params[b, P_SO]
+    sa0 = params[b, P_SA0] + params[b, P_WO]
+    sr0 = params[b, P_SR0]
+    kbar = params[b, P_KBAR]
+    cv = params[b, P_CV]
+    n = HERTZ_EXPONENT
+    e = np.empty(5)
+    u = np.empty(5)
+    for i in range(5):
+        for k in range(5):
+            stiff[i, k] = 0.0
+            damp[i, k] = 0.0
+    for j in range(int(params[b, P_NB])):
+        c = cos_psi * rings[b, 0, j] - sin_psi * rings[b, 1, j]
+        s = sin_psi * rings[b, 0, j] + cos_psi * rings[b, 1, j]
+        sr, sa, big_s, delta, pj = _ball(c, s, qb[0], qb[1], qb[2], qb[3], qb[4], rm, sa0, sr0,
+                                         so, kbar)
+        if delta <= 0.0:
+            continue
+        ca = sr / big_s
+        sn = sa / big_s
+        # e = ∇S = cos α g_r + sin α g_a;  g_r = [c, s, 0, 0, 0], g_a = [0, 0, 1, rm s, −rm c]
+        e[0] = ca * c
+        e[1] = ca * s
+        e[2] = sn
+        e[3] = sn * rm * s
+        e[4] = -sn * rm * c
+        u[0] = -sn * c
+        u[1] = -sn * s
+        u[2] = ca
+        u[3] = ca * rm * s
+        u[4] = -ca * rm * c
+        kn = n * pj / delta
+        kg = pj / big_s
+        for i in range(5):
+            for k in range(5):
+                stiff[i, k] += kn * e[i] * e[k] + kg * u[i] * u[k]
+                damp[i, k] += cv * e[i] * e[k]
+
+
+@njit(**JIT)
+def ball_states(params, rings, b, qb, cos_psi, sin_psi, out):
+    """Per ball of bearing b at cage angle ψc: rows (ψ_j rad, S_j m, δ_j m, α_j rad, P_j N)."""
+    rm = params[b, P_RM]
+    sa0 = params[b, P_SA0] + params[b, P_WO]
+    for j in range(int(params[b, P_NB])):
+        c = cos_psi * rings[b, 0, j] - sin_psi * rings[b, 1, j]
+        s = sin_psi * rings[b, 0, j] + cos_psi * rings[b, 1, j]
+        sr, sa, big_s, delta, pj = _ball(c, s, qb[0], qb[1], qb[2], qb[3], qb[4], rm, sa0,
+                                         params[b, P_SR0], params[b, P_SO], params[b, P_KBAR])
+        out[j, 0] = math.atan2(s, c)
         out[j, 1] = big_s
         out[j, 2] = delta
-        out[j, 3] = np.arctan2(sa, sr)
-        out[j, 4] = p[P_KBAR] * delta ** p[P_N] if delta > 0.0 else 0.0
-        c, s = c * p[P_CSTEP] - s * p[P_SSTEP], s * p[P_CSTEP] + c * p[P_SSTEP]
+        out[j, 3] = math.atan2(sa, sr)
+        out[j, 4] = pj
 
 
-@njit(cache=True)
+@njit(**JIT)
 def to_bearing(pos, q, qb):
     """q^b = T(L) q (Eq 52): T = I₅ with T[0,4] = L, T[1,3] = −L."""
     qb[0] = q[0] + pos * q[4]
@@ -151,16 +249,6 @@ def to_bearing(pos, q, qb):
     qb[2] = q[2]
     qb[3] = q[3]
     qb[4] = q[4]
-
-
-@njit(cache=True)
-def add_to_mass_centre(pos, fb, scale, out):
-    """out += scale · T(L)ᵀ F^b (the generalised force at the mass centre of a bearing load)."""
-    out[0] += scale * fb[0]
-    out[1] += scale * fb[1]
-    out[2] += scale * fb[2]
-    out[3] += scale * (fb[3] - pos * fb[1])
-    out[4] += scale * (fb[4] + pos * fb[0])
 
 
 def transformation(pos: float) -> np.ndarray:

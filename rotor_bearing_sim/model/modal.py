@@ -23,7 +23,8 @@ class ModalResults:
     ``speed_rpm``; ``frequencies_hz`` (5, damped natural frequencies Im λ/2π);
     ``damping_ratios`` (5); ``eigenvalues`` (5, complex, 1/s, Im > 0); ``mode_shapes`` (5×5,
     columns = q-components of each mode, unit norm); ``kinds`` ('axial' or 'lateral');
-    ``whirl`` ('forward', 'backward' or '' for the axial mode and zero speed);
+    ``whirl`` ('forward', 'backward', or '' for the axial mode, at zero speed and for a planar
+    mode);
     ``stiffness_matrix`` K^cg and ``damping_matrix`` D^cg used (5×5, SI).
     """
 
@@ -47,7 +48,8 @@ def first_order_matrix(mass, stiffness, gyroscopic, damping=None) -> np.ndarray:
 
 
 def _whirl(shape: np.ndarray, stations: Sequence[float]) -> str:
-    """Forward if the orbit at the station of largest lateral motion turns like the spin."""
+    """Forward if the orbit at the station of largest lateral motion turns like the spin;
+    '' if that orbit is a straight line (a planar mode, e.g. x or y alone with K_inc)."""
     best, direction = 0.0, ""
     for pos in stations:
         x = shape[0] + pos * shape[4]
@@ -56,7 +58,8 @@ def _whirl(shape: np.ndarray, stations: Sequence[float]) -> str:
         if amp > best:
             # x = Re(X e^{iωt}), y = Re(Y e^{iωt}): ∮(x dy − y dx) ∝ −Im(conj(X) Y)
             h = -np.imag(np.conj(x) * y)
-            best, direction = amp, ("forward" if h > 0 else "backward")
+            best = amp
+            direction = "" if abs(h) <= 1e-6 * amp else ("forward" if h > 0 else "backward")
     return direction
 
 

@@ -1,0 +1,478 @@
+"""Real-time dynamics: the nonlinear 5-DOF rotor on its bearings, integrated by a compiled
+fixed-step RK4.
+
+    M q̈ + G(Ωs) q̇ + Σ_b T_bᵀ [F_b(T_b q, T_b q̇, ψc) − F_b(0, 0, ψc)] = F_u(φs) + m g + F_static
+                                                                        + T(L_cut)ᵀ W
+
+(Eqs 17, 18, 30–31, 52, 56–58). F_b is the elastic + damping load of bearing b on its outer ring
+from :mod:`.kernel`; its preload reaction F_b(0) is balanced inside the bearing arrangement, so
+q = 0 is the preloaded, externally unloaded state. The shaft angle φs = ∫Ωs dt and each cage angle
+ψc = (Ωc/Ωs)·φs are integrated, so a speed change between batches is continuous.
+``contact_model: quasi_linear`` replaces the bracket by K^cg(q, ψc) q + D^cg(q, ψc) q̇ (Eq 67),
+``coupling: diagonal`` by the diagonals (K_inc, D_inc); ``cage_rotation: false`` freezes ψc = 0
+(the standard formulation, K_std).
+
+One call of :meth:`Simulator.run` advances a batch of output samples entirely in compiled code
+and writes every sample into preallocated arrays. The wrench and speed are held within a batch.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from numba import njit
+
+from ..config import SpindleConfig
+from . import kernel
+from .equilibrium import static_equilibrium
+from .kernel import (FASTMATH, JIT, P_CAGE, P_POS, bearing_load, max_deformation, rotor_load,
+                     to_bearing)
+from .rotor import Rotor, shaft_speed
+
+# layout of the system vector
+S_INV_M = 0  # 5 entries: 1/m, 1/m, 1/m, 1/I_d, 1/I_d
+S_OMEGA = 5  # Ωs, rad/s
+S_GYRO = 6  # Ωs I_p, N·m·s
+S_UNB_A = 7  # m Ωs² μa, N
+S_UNB_B = 8  # m Ωs² μb, N
+S_CAGE = 9  # 1: cage rotates
+S_DIAG = 10  # 1: diagonal coupling
+S_MAXDEF = 11  # divergence bound on a ball deformation, m
+S_LOAD = 12  # 5 entries: constant generalised load (gravity, static force, wrench), N, N·m
+N_SYS = 17
+
+STATUS_OK = 0
+STATUS_NONFINITE = 1
+STATUS_CRUSHED = 2
+
+
+class DivergenceError(RuntimeError):
+    """The integration stopped: non-finite state or a ball deformation past the bound."""
+
+    def __init__(self, message: str, time: float):
+        super().__init__(message)
+        self.time = time
+
+
+@dataclass(frozen=True)
+class Samples:
+    """One batch of output samples (N rows).
+
+    ``t`` (N, s); ``q``, ``qd``, ``qdd`` (N×5: m, rad and their rates); ``bearing_loads``
+    (N×nb×5: total load on each outer ring including preload, N and N·m); ``stiffness`` and
+    ``damping`` (N×5×5 K^cg, D^cg, SI) when requested, else None.
+    """
+
+    t: np.ndarray
+    q: np.ndarray
+    qd: np.ndarray
+    qdd: np.ndarray
+    bearing_loads: np.ndarray
+    stiffness: np.ndarray | None = None
+    damping: np.ndarray | None = None
+
+
+@njit(**JIT)
+def _congruence_add(tmat, b, x, out):
+    """out += T_bᵀ X T_b (5×5 matrix products, Eqs 53 and 66)."""
+    for i in range(5):
+        for j in range(5):
+            acc = 0.0
+            for k in range(5):
+                row = 0.0
+                for m in range(5):
+                    row += x[k, m] * tmat[b, m, j]
+                acc += tmat[b, k, i] * row
+            out[i, j] += acc
+
+
+@njit(**JIT)
+def _angles(phi, sv, params, trig):
+    """trig[0] = (cos φs, sin φs), trig[1 + b] = (cos ψc, sin ψc) of bearing b."""
+    trig[0, 0] = math.cos(phi)
+    trig[0, 1] = math.sin(phi)
+    cage = sv[S_CAGE] != 0.0
+    for b in range(params.shape[0]):
+        psi = params[b, P_CAGE] * phi if cage else 0.0
+        trig[1 + b, 0] = math.cos(psi)
+        trig[1 + b, 1] = math.sin(psi)
+
+
+@njit(**JIT)
+def _copy_angles(src, dst):
+    for i in range(src.shape[0]):
+        dst[i, 0] = src[i, 0]
+        dst[i, 1] = src[i, 1]
+
+
+@njit(**JIT)
+def _rotate(trig, rot, out):
+    """out = trig with every angle advanced by the angles of ``rot`` (no sin/cos)."""
+    for i in range(trig.shape[0]):
+        c, s = trig[i, 0], trig[i, 1]
+        out[i, 0] = c * rot[i, 0] - s * rot[i, 1]
+        out[i, 1] = s * rot[i, 0] + c * rot[i, 1]
+
+
+@njit(**JIT, fastmath=FASTMATH, inline="always")
+def _rhs(restoring, q, qd, trig, rates, sv, params, rings, preload, tmat, work, mats, loads,
+         qdd):
+    """q̈ at (q, q̇), the angles ``trig`` (see :func:`_angles`) and cage rates ``rates``
+    (rad/s); fills ``loads`` (nb×5, total on the outer rings). ``restoring`` is the bearing
+    model (:func:`_nonlinear_load` or :func:`_quasi_linear_load`, chosen at compile time);
+    ``mats``: 5×5×5 scratch for the quasi-linear model (K^b, D^b, K^cg, D^cg, vectors)."""
+    g = restoring(q, qd, trig, rates, sv, params, rings, preload, tmat, work, mats, loads)
+    cphi = trig[0, 0]
+    sphi = trig[0, 1]
+    qdd[0] = (sv[S_LOAD] + sv[S_UNB_A] * cphi - sv[S_UNB_B] * sphi - g[0]) * sv[S_INV_M]
+    qdd[1] = (sv[S_LOAD + 1] + sv[S_UNB_A] * sphi + sv[S_UNB_B] * cphi - g[1]) * sv[S_INV_M + 1]
+    qdd[2] = (sv[S_LOAD + 2] - g[2]) * sv[S_INV_M + 2]
+    qdd[3] = (sv[S_LOAD + 3] - sv[S_GYRO] * qd[4] - g[3]) * sv[S_INV_M + 3]
+    qdd[4] = (sv[S_LOAD + 4] + sv[S_GYRO] * qd[3] - g[4]) * sv[S_INV_M + 4]
+
+
+@njit(**JIT, fastmath=FASTMATH, inline="always")
+def _nonlinear_load(q, qd, trig, rates, sv, params, rings, preload, tmat, work, mats, loads):
+    """Σ_b T_bᵀ [F_b(T_b q, T_b q̇, ψc) − F_b(0)] from the ball forces (Eqs 25–32, 55–59)."""
+    return rotor_load(params, rings, work, q, qd, trig, rates, preload, loads)
+
+
+@njit(**JIT)
+def _quasi_linear_load(q, qd, trig, rates, sv, params, rings, preload, tmat, work, mats, loads):
+    """K^cg(q, ψc) q + D^cg(q, ψc) q̇ (Eq 67; diagonals only with diagonal coupling), and each
+    bearing's load F_b(0) + K^b q^b + D^b q̇^b."""
+    kb, db, kcg, dcg, vec = mats[0], mats[1], mats[2], mats[3], mats[4]
+    qb, qdb, fb, g = vec[0], vec[1], vec[2], vec[3]
+    kcg[:, :] = 0.0
+    dcg[:, :] = 0.0
+    for b in range(params.shape[0]):
+        to_bearing(params[b, P_POS], q, qb)
+        to_bearing(params[b, P_POS], qd, qdb)
+        bearing_load(params, rings, work, b, qb, qdb, trig[1 + b, 0], trig[1 + b, 1], rates[b],
+                     fb, kb, db, True)
+        _congruence_add(tmat, b, kb, kcg)
+        _congruence_add(tmat, b, db, dcg)
+        for i in range(5):
+            acc = preload[b, i]
+            for k in range(5):
+                acc += kb[i, k] * qb[k] + db[i, k] * qdb[k]
+            loads[b, i] = acc
+    diag = sv[S_DIAG] != 0.0
+    g[:] = 0.0
+    for i in range(5):
+        for k in range(5):
+            if not diag or i == k:
+                g[i] += kcg[i, k] * q[k] + dcg[i, k] * qd[k]
+    return g[0], g[1], g[2], g[3], g[4]
+
+
+@njit(**JIT)
+def _max_deformation(params, work):
+    dmax = -np.inf
+    for b in range(params.shape[0]):
+        d = max_deformation(params, work, b)
+        if d > dmax or d != d:
+            dmax = d
+    return dmax
+
+
+@njit(**JIT)
+def _matrices_at(q, phi, sv, params, rings, tmat, work, kout, dout):
+    """K^cg and D^cg (5×5) at (q, φs)."""
+    qb = np.empty(5)
+    zero = np.zeros(5)
+    fb = np.empty(5)
+    kb = np.empty((5, 5))
+    db = np.empty((5, 5))
+    kout[:, :] = 0.0
+    dout[:, :] = 0.0
+    for b in range(params.shape[0]):
+        to_bearing(params[b, P_POS], q, qb)
+        psi = params[b, P_CAGE] * phi if sv[S_CAGE] != 0.0 else 0.0
+        bearing_load(params, rings, work, b, qb, zero, math.cos(psi), math.sin(psi), 0.0, fb, kb,
+                     db, True)
+        _congruence_add(tmat, b, kb, kout)
+        _congruence_add(tmat, b, db, dout)
+    if sv[S_DIAG] != 0.0:
+        for i in range(5):
+            for k in range(5):
+                if i != k:
+                    kout[i, k] = 0.0
+                    dout[i, k] = 0.0
+
+
+@njit(**JIT, fastmath=FASTMATH, inline="always")
+def _integrate(restoring, state, t0, phi0, h, steps_per_sample, rates, sv, params, rings,
+               preload, tmat, work, out_t, out_q, out_qd, out_qdd, out_loads, want_matrices, out_k, out_d):
+    """Advance ``state`` (10: q, q̇; updated in place) by len(out_t) samples of
+    ``steps_per_sample`` RK4 steps of h seconds from time t0 and shaft angle φs = phi0.
+
+    Sample i is the state at t0 + i·steps_per_sample·h, before the steps that follow it. The
+    angles are exact (sin/cos) at each sample and advanced by rotation within it. The four
+    stages are written out: no array views are made in the loop.
+    Returns (status, samples completed, time of the failure or end, ball deformation).
+    """
+    nb = params.shape[0]
+    mats = np.empty((5, 5, 5))
+    kout = np.empty((5, 5))
+    dout = np.empty((5, 5))
+    loads = np.empty((nb, 5))
+    trig_a = np.empty((nb + 1, 2))  # angles at t, t + h/2, t + h
+    trig_b = np.empty((nb + 1, 2))
+    trig_c = np.empty((nb + 1, 2))
+    rot = np.empty((nb + 1, 2))
+    omega = sv[S_OMEGA]
+    half = 0.5 * h
+    _angles(omega * half, sv, params, rot)  # rotation by half a step
+    q = state[:5].copy()
+    qd = state[5:].copy()
+    q2 = np.empty(5)
+    qd2 = np.empty(5)
+    q3 = np.empty(5)
+    qd3 = np.empty(5)
+    q4 = np.empty(5)
+    qd4 = np.empty(5)
+    a1 = np.empty(5)
+    a2 = np.empty(5)
+    a3 = np.empty(5)
+    a4 = np.empty(5)
+    maxdef = sv[S_MAXDEF]
+    n_samples = out_t.shape[0]
+    sixth = h / 6.0
+    step = 0
+    for i in range(n_samples):
+        for k in range(steps_per_sample):
+            t = t0 + step * h
+            if k == 0:
+                _angles(phi0 + omega * (t - t0), sv, params, trig_a)
+            else:
+                _copy_angles(trig_c, trig_a)
+            _rhs(restoring, q, qd, trig_a, rates, sv, params, rings, preload, tmat, work, mats,
+                 loads, a1)
+            dmax = _max_deformation(params, work)
+            if k == 0:
+                out_t[i] = t
+                for m in range(5):
+                    out_q[i, m] = q[m]
+                    out_qd[i, m] = qd[m]
+                    out_qdd[i, m] = a1[m]
+                for b in range(nb):
+                    for m in range(5):
+                        out_loads[i, b, m] = loads[b, m]
+                if want_matrices:
+                    _matrices_at(q, phi0 + omega * (t - t0), sv, params, rings, tmat, work, kout,
+                                 dout)
+                    for m in range(5):
+                        for n in range(5):
+                            out_k[i, m, n] = kout[m, n]
+                            out_d[i, m, n] = dout[m, n]
+            if not dmax <= maxdef:
+                state[:5] = q
+                state[5:] = qd
+                status = STATUS_CRUSHED if dmax > maxdef else STATUS_NONFINITE
+                return status, i, t, dmax
+            _rotate(trig_a, rot, trig_b)
+            _rotate(trig_b, rot, trig_c)
+            for m in range(5):
+                q2[m] = q[m] + half * qd[m]
+                qd2[m] = qd[m] + half * a1[m]
+            _rhs(restoring, q2, qd2, trig_b, rates, sv, params, rings, preload, tmat, work, mats,
+                 loads, a2)
+            for m in range(5):
+                q3[m] = q[m] + half * qd2[m]
+                qd3[m] = qd[m] + half * a2[m]
+            _rhs(restoring, q3, qd3, trig_b, rates, sv, params, rings, preload, tmat, work, mats,
+                 loads, a3)
+            for m in range(5):
+                q4[m] = q[m] + h * qd3[m]
+                qd4[m] = qd[m] + h * a3[m]
+            _rhs(restoring, q4, qd4, trig_c, rates, sv, params, rings, preload, tmat, work, mats,
+                 loads, a4)
+            finite = True
+            for m in range(5):
+                q[m] += sixth * (qd[m] + 2.0 * qd2[m] + 2.0 * qd3[m] + qd4[m])
+                qd[m] += sixth * (a1[m] + 2.0 * a2[m] + 2.0 * a3[m] + a4[m])
+                finite = finite and math.isfinite(q[m]) and math.isfinite(qd[m])
+            step += 1
+            if not finite:
+                return STATUS_NONFINITE, i + 1, t0 + step * h, dmax
+    state[:5] = q
+    state[5:] = qd
+    return STATUS_OK, n_samples, t0 + step * h, 0.0
+
+
+@njit(**JIT, fastmath=FASTMATH)
+def _integrate_nonlinear(state, t0, phi0, h, steps_per_sample, rates, sv, params, rings, preload,
+                         tmat, work, out_t, out_q, out_qd, out_qdd, out_loads, want_matrices,
+                         out_k, out_d):
+    """:func:`_integrate` with the nonlinear ball forces, compiled as one loop."""
+    return _integrate(_nonlinear_load, state, t0, phi0, h, steps_per_sample, rates, sv, params,
+                      rings, preload, tmat, work, out_t, out_q, out_qd, out_qdd, out_loads,
+                      want_matrices, out_k, out_d)
+
+
+@njit(**JIT, fastmath=FASTMATH)
+def _integrate_quasi_linear(state, t0, phi0, h, steps_per_sample, rates, sv, params, rings,
+                            preload, tmat, work, out_t, out_q, out_qd, out_qdd, out_loads,
+                            want_matrices, out_k, out_d):
+    """:func:`_integrate` with the quasi-linear restoring force (Eq 67)."""
+    return _integrate(_quasi_linear_load, state, t0, phi0, h, steps_per_sample, rates, sv,
+                      params, rings, preload, tmat, work, out_t, out_q, out_qd, out_qdd,
+                      out_loads, want_matrices, out_k, out_d)
+
+
+@njit(**JIT)
+def _derivative(restoring, state, phi, rates, sv, params, rings, preload, tmat, work, out):
+    """d/dt [q, q̇] at one state (for reference integrators and tests)."""
+    nb = params.shape[0]
+    loads = np.empty((nb, 5))
+    trig = np.empty((nb + 1, 2))
+    qdd = np.empty(5)
+    _angles(phi, sv, params, trig)
+    _rhs(restoring, state[:5].copy(), state[5:].copy(), trig, rates, sv, params, rings, preload,
+         tmat, work, np.empty((5, 5, 5)), loads, qdd)
+    out[:5] = state[5:]
+    out[5:] = qdd
+
+
+class Simulator:
+    """The twin's time stepper. Holds the state (q, q̇ at the mass centre), simulation time
+    ``time`` (s), shaft angle ``shaft_angle`` φs (rad), ``speed_rpm`` and the cutting ``wrench``
+    [Fx, Fy, Fz, Mx, My] (N, N·m, at the cutting nose)."""
+
+    def __init__(self, config: SpindleConfig, rotor: Rotor | None = None):
+        self.config = config
+        self.rotor = rotor if rotor is not None else Rotor(config)
+        r = self.rotor
+        sim = config.simulation
+        self.step = sim.step
+        self.steps_per_sample = sim.steps_per_sample
+        self.sample_rate = sim.sample_rate
+        nbmax = max(b.config.ball_count for b in r.bearings)
+        self._params = np.ascontiguousarray(r.params)
+        self._rings = np.zeros((len(r.bearings), 2, nbmax))
+        for i, b in enumerate(r.bearings):
+            self._rings[i, :, :b.config.ball_count] = b.ring
+        self._preload = np.ascontiguousarray(r.preload_loads)
+        self._tmat = np.ascontiguousarray(r.transformations)
+        self._work = kernel.new_work(len(r.bearings), nbmax)
+        sv = np.zeros(N_SYS)
+        sv[S_INV_M:S_INV_M + 5] = 1.0 / np.diag(r.mass_matrix())
+        quasi = config.model.contact_model == "quasi_linear"
+        self._restoring = _quasi_linear_load if quasi else _nonlinear_load
+        self._integrator = _integrate_quasi_linear if quasi else _integrate_nonlinear
+        sv[S_CAGE] = config.model.cage_rotation
+        sv[S_DIAG] = config.model.coupling == "diagonal"
+        sv[S_MAXDEF] = sim.max_ball_deformation
+        self._sv = sv
+        self._wrench = np.zeros(5)
+        self._speed_rpm = 0.0
+        self.speed_rpm = config.speed_rpm
+        self._update_load()
+        self.time = 0.0
+        self.shaft_angle = 0.0
+        self.state = np.zeros(10)
+        self.equilibrium = (static_equilibrium(r) if sim.initial_state == "equilibrium"
+                            else np.zeros(5))
+        self.reset()
+
+    # --- inputs ---------------------------------------------------------------------------
+    @property
+    def speed_rpm(self) -> float:
+        return self._speed_rpm
+
+    @speed_rpm.setter
+    def speed_rpm(self, rpm: float) -> None:
+        r = self.rotor
+        w = shaft_speed(rpm)
+        self._speed_rpm = float(rpm)
+        self._sv[S_OMEGA] = w
+        self._sv[S_GYRO] = w * r.inertia_polar
+        self._sv[S_UNB_A] = r.mass * w * w * r.config.rotor.eccentricity_a
+        self._sv[S_UNB_B] = r.mass * w * w * r.config.rotor.eccentricity_b
+        self._rates = np.ascontiguousarray(r.cage_rates(rpm))
+
+    @property
+    def wrench(self) -> np.ndarray:
+        return self._wrench.copy()
+
+    @wrench.setter
+    def wrench(self, w) -> None:
+        """Cutting wrench [Fx, Fy, Fz, Mx, My] (N, N·m) at the cutting nose, spindle frame."""
+        self._wrench = np.asarray(w, dtype=float)[:5].copy()
+        self._update_load()
+
+    def _update_load(self) -> None:
+        self._sv[S_LOAD:S_LOAD + 5] = self.rotor.static_load() + self.rotor.wrench_load(
+            self._wrench)
+
+    # --- state ----------------------------------------------------------------------------
+    def reset(self) -> None:
+        """Back to the initial state (static equilibrium or zero), at rest; time runs on."""
+        self.state[:5] = self.equilibrium
+        self.state[5:] = 0.0
+
+    @property
+    def cage_angles(self) -> np.ndarray:
+        return self.rotor.cage_angles(self.shaft_angle)
+
+    def run(self, n_samples: int, record_matrices: bool = False) -> Samples:
+        """Advance ``n_samples`` output samples; returns them (the first is the current state).
+        Raises :class:`DivergenceError` (state left at the last good step)."""
+        n = int(n_samples)
+        nb = len(self.rotor.bearings)
+        t = np.empty(n)
+        q = np.empty((n, 5))
+        qd = np.empty((n, 5))
+        qdd = np.empty((n, 5))
+        loads = np.empty((n, nb, 5))
+        k = np.empty((n if record_matrices else 0, 5, 5))
+        d = np.empty_like(k)
+        status, done, t_end, dmax = self._integrator(
+            self.state, self.time, self.shaft_angle, self.step, self.steps_per_sample,
+            self._rates, self._sv, self._params, self._rings, self._preload, self._tmat, self._work, t, q, qd, qdd,
+            loads, record_matrices, k, d)
+        self.shaft_angle += self._sv[S_OMEGA] * (t_end - self.time)
+        self.time = t_end
+        if status == STATUS_CRUSHED:
+            raise DivergenceError(f"diverged at t = {t_end:.6f} s: a ball deformation of "
+                                  f"{dmax:.3g} m exceeds simulation.max_ball_deformation = "
+                                  f"{self._sv[S_MAXDEF]:.3g} m", t_end)
+        if status == STATUS_NONFINITE:
+            raise DivergenceError(f"diverged at t = {t_end:.6f} s: the state is no longer "
+                                  "finite (reduce the step or the load)", t_end)
+        return Samples(t, q, qd, qdd, loads, k if record_matrices else None,
+                       d if record_matrices else None)
+
+    def matrices(self) -> tuple[np.ndarray, np.ndarray]:
+        """(K^cg, D^cg) at the current state (5×5 each, SI)."""
+        kout = np.empty((5, 5))
+        dout = np.empty((5, 5))
+        _matrices_at(self.state[:5].copy(), self.shaft_angle, self._sv, self._params,
+                     self._rings, self._tmat, self._work, kout, dout)
+        return kout, dout
+
+    def derivative(self, t: float, y) -> np.ndarray:
+        """d/dt [q, q̇] at time t (s) from the current time and shaft angle, state y (10)."""
+        out = np.empty(10)
+        phi = self.shaft_angle + self._sv[S_OMEGA] * (t - self.time)
+        _derivative(self._restoring, np.ascontiguousarray(y, dtype=float), phi, self._rates,
+                    self._sv,
+                    self._params,
+                    self._rings, self._preload, self._tmat, self._work, out)
+        return out
+
+    def energy(self, y=None) -> float:
+        """Mechanical energy (J) of state y (default: current): kinetic + bearing potential
+        − work of the preload and of the constant load. Conserved without damping and
+        unbalance with the cage frozen (a check of the integrator)."""
+        y = self.state if y is None else np.asarray(y, dtype=float)
+        q, qd = y[:5], y[5:]
+        r = self.rotor
+        kinetic = 0.5 * qd @ r.mass_matrix() @ qd
+        qb = r.bearing_displacements(q)
+        angles = r.cage_angles(self.shaft_angle)
+        potential = sum(b.potential_energy(qb[i], angles[i]) - r.preload_loads[i] @ qb[i]
+                        for i, b in enumerate(r.bearings))
+        return float(kinetic + potential - self._sv[S_LOAD:S_LOAD + 5] @ q)

@@ -1,0 +1,222 @@
+"""``mcap_player``: replays an MCAP recording (ours or rosbag2's: a file, split files or a bag
+directory) onto its topics with the original timing (issue 5).
+
+The stored CDR bytes are published as they are, with the QoS the original publishers offered
+(as ``ros2 bag play`` adapts it). Message k goes out ``(log_time_k - log_time_start) / rate``
+after the start; ``start_offset`` skips the first seconds of the recording (the last message
+of each transient-local topic before that point is published first, so late state is there).
+
+    mcap_player --ros-args -p input:=run.mcap -p rate:=2.0 -p topics:="['/mass_center/pose']"
+
+Ends by itself after the last message (exit 0) unless ``loop``; SIGINT/SIGTERM: exit 0.
+"""
+from __future__ import annotations
+
+import threading
+import time
+
+from rcl_interfaces.msg import ParameterDescriptor
+from rclpy.duration import Duration
+from rclpy.exceptions import InvalidParameterTypeException, InvalidParameterValueException
+from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
+from rosgraph_msgs.msg import Clock
+
+from ..config import ConfigError
+from ..recording.reader import RecordingReader
+from ..recording.ros_interop import (StoppableNode, message_type, publisher_qos, run,
+                                     usage)
+
+NODE_NAME = "mcap_player"
+ALL_TOPICS = "*"
+CLOCK_TOPIC = "/clock"
+#: publisher history of volatile topics (transient-local ones keep their last message only)
+QUEUE_DEPTH = 100
+#: longest wait for subscribers to acknowledge the last messages before exiting, s
+ACK_TIMEOUT_S = 2.0
+
+PARAMETERS = {
+    "input": ("", "MCAP file, or a bag directory (split files, metadata.yaml)"),
+    "rate": (1.0, "playback speed factor (2.0 = twice as fast)"),
+    "loop": (False, "start again after the last message"),
+    "topics": ([ALL_TOPICS], "topics to play (recorded names); ['*'] = all"),
+    "start_offset": (0.0, "skip this much of the recording's beginning, s"),
+    "clock_frequency": (0.0, "publish /clock (recording time) at this rate, Hz; 0 = do not"),
+    "wait_for_subscribers": (0, "before playing, wait until every topic has this many "
+                                "subscribers"),
+}
+
+
+def _bad(name: str, value, allowed: str) -> ConfigError:
+    return ConfigError(f"parameter '{name}' = {value!r}: must be {allowed}")
+
+
+class McapPlayer(StoppableNode):
+    """Publishes a recording on a playback thread; ``finished`` once it has played."""
+
+    def __init__(self):
+        super().__init__(NODE_NAME)
+        p = self._read_parameters()
+        try:
+            self._reader = RecordingReader(p["input"])
+        except (OSError, ValueError) as e:
+            raise _bad("input", p["input"], f"a readable MCAP file or bag directory ({e})") \
+                from None
+        self._rate = p["rate"]
+        self._loop = p["loop"]
+        self._offset_ns = int(p["start_offset"] * 1e9)
+        self._clock_period = 1.0 / p["clock_frequency"] if p["clock_frequency"] else 0.0
+        self._wait_for = p["wait_for_subscribers"]
+        self._outputs = self._create_publishers(p["topics"])
+        self._clock_pub = (self.create_publisher(Clock, CLOCK_TOPIC, QoSProfile(depth=1))
+                           if self._clock_period else None)
+        self.published = 0
+        self._next_tick = 0.0  # monotonic s of the next /clock message
+        self._halt = threading.Event()
+        self._thread = threading.Thread(target=self._play, name="playback", daemon=True)
+        self._thread.start()
+
+    def _read_parameters(self) -> dict:
+        values = {}
+        for name, (default, description) in PARAMETERS.items():
+            descriptor = ParameterDescriptor(description=description, read_only=True,
+                                             dynamic_typing=isinstance(default, float))
+            try:
+                values[name] = self.declare_parameter(name, default, descriptor).value
+            except (InvalidParameterTypeException, InvalidParameterValueException) as e:
+                kind = {str: "a string", list: "a list of strings", int: "an integer",
+                        float: "a number", bool: "true or false"}[type(default)]
+                raise ConfigError(f"parameter '{name}': must be {kind} ({e})") from None
+        v = values
+        if not v["input"]:
+            raise _bad("input", v["input"], "the MCAP file or bag directory to play")
+        for name, positive in (("rate", True), ("start_offset", False),
+                               ("clock_frequency", False)):
+            value = v[name]
+            if isinstance(value, bool) or not isinstance(value, (int, float)) or not (
+                    value > 0 if positive else value >= 0):
+                raise _bad(name, value, "a number " + ("> 0" if positive else ">= 0"))
+            v[name] = float(value)
+        if v["wait_for_subscribers"] < 0:
+            raise _bad("wait_for_subscribers", v["wait_for_subscribers"], ">= 0")
+        topics = v["topics"]
+        if isinstance(topics, str):
+            topics = [topics]
+        if not (isinstance(topics, (list, tuple)) and topics
+                and all(isinstance(t, str) and t for t in topics)):
+            raise _bad("topics", topics, "a non-empty list of topic names, or ['*']")
+        v["topics"] = list(topics)
+        return v
+
+    def _create_publishers(self, topics: list[str]) -> dict:
+        recorded = self._reader.topics
+        if topics == [ALL_TOPICS]:
+            names = list(recorded)
+        else:
+            names = [t if t.startswith("/") else "/" + t for t in topics]
+            for t in names:
+                if t not in recorded:
+                    self.get_logger().warning(f"{t}: not in the recording")
+            names = [t for t in names if t in recorded]
+        publishers = {}
+        for name in names:
+            topic = recorded[name]
+            if name == CLOCK_TOPIC and self._clock_period:
+                self.get_logger().info("the recorded /clock is not played: clock_frequency > 0")
+                continue
+            try:
+                msg_class = message_type(topic.type)
+            except LookupError as e:
+                self.get_logger().warning(f"{name}: not played: {e}")
+                continue
+            publishers[name] = self.create_publisher(msg_class, name,
+                                                     publisher_qos(topic.offered_qos,
+                                                                   QUEUE_DEPTH))
+        return publishers
+
+    # --- playback -----------------------------------------------------------------------------------
+    def _play(self) -> None:
+        try:
+            if not self._wait_for_subscribers():
+                return
+            first = self._reader.first_log_time()
+            if first is None:
+                self.get_logger().warning("the recording has no messages")
+                return
+            start = first + self._offset_ns
+            while not self._halt.is_set():
+                if self._offset_ns:
+                    self._publish_latched_before(start)
+                if not self._play_from(start) or not self._loop:
+                    return
+        finally:
+            self._wait_for_acks()
+            self.get_logger().info(f"published {self.published} messages on "
+                                   f"{len(self._outputs)} topics")
+            self.finished = True
+
+    def _wait_for_subscribers(self) -> bool:
+        if not self._wait_for:
+            return True
+        while not all(p.get_subscription_count() >= self._wait_for
+                      for p in self._outputs.values()):
+            if self._halt.wait(0.05):
+                return False
+        return True
+
+    def _publish_latched_before(self, start: int) -> None:
+        latched = [n for n, p in self._outputs.items()
+                   if p.qos_profile.durability == DurabilityPolicy.TRANSIENT_LOCAL]
+        last = {}
+        for _log_time, topic, data in self._reader.messages(latched, end_ns=start):
+            last[topic] = data
+        for topic, data in last.items():
+            self._outputs[topic].publish(data)
+            self.published += 1
+
+    def _play_from(self, start: int) -> bool:
+        """One pass from ``start`` (log time, ns); False if halted."""
+        t0 = time.monotonic()
+        self._next_tick = t0
+        for log_time, topic, data in self._reader.messages(self._outputs, start_ns=start):
+            if not self._sleep_until(t0 + (log_time - start) * 1e-9 / self._rate, t0, start):
+                return False
+            self._outputs[topic].publish(data)
+            self.published += 1
+        return True
+
+    def _sleep_until(self, target: float, t0: float, start: int) -> bool:
+        """Wait for the wall time ``target`` (monotonic s), publishing /clock on the way."""
+        while True:
+            now = time.monotonic()
+            if self._clock_pub is not None and now >= self._next_tick:
+                msg = Clock()
+                msg.clock.sec, msg.clock.nanosec = divmod(
+                    start + int((now - t0) * self._rate * 1e9), 10**9)
+                self._clock_pub.publish(msg)
+                self._next_tick = now + self._clock_period
+            if now >= target:
+                return not self._halt.is_set()
+            until = target if self._clock_pub is None else min(target, self._next_tick)
+            if self._halt.wait(until - now):
+                return False
+
+    def _wait_for_acks(self) -> None:
+        deadline = time.monotonic() + ACK_TIMEOUT_S
+        for p in self._outputs.values():
+            if p.qos_profile.reliability == ReliabilityPolicy.RELIABLE:
+                left = deadline - time.monotonic()
+                if left <= 0 or not p.wait_for_all_acked(Duration(seconds=left)):
+                    return
+
+    # --- end ----------------------------------------------------------------------------------------
+    def stop(self) -> None:
+        self._halt.set()
+        self._thread.join()
+
+
+def main(args=None) -> int:
+    return run(NODE_NAME, McapPlayer, args, usage(NODE_NAME, __doc__, PARAMETERS))
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -1,0 +1,215 @@
+"""``mcap_recorder``: records topics into MCAP files laid out as rosbag2 (Jazzy) writes them
+(issue 5), so ``ros2 bag info/play``, Foxglove, the mcap CLI and rosbags read them.
+
+Subscribes with ``raw=True`` (the CDR bytes are stored as received) and the QoS the publishers
+offer (reliable / transient-local when they all offer it). log_time = receive time on the node
+clock (sim time with ``use_sim_time``), publish_time = the DDS source timestamp.
+
+    mcap_recorder --ros-args -p output:=run.mcap -p topics:="['*']" -p max_duration:=60.0
+
+Services ``~/pause``, ``~/resume``, ``~/split`` (std_srvs/Trigger). SIGINT/SIGTERM: the messages
+already received are written, the file is closed, a final log line gives per-topic counts,
+exit 0. The chunk in progress is written out every ``flush_interval``, so after a SIGKILL every
+message older than that is readable by a streaming reader.
+"""
+from __future__ import annotations
+
+from functools import partial
+
+from rcl_interfaces.msg import ParameterDescriptor
+from rclpy.clock import Clock, ClockType
+from rclpy.exceptions import InvalidParameterTypeException, InvalidParameterValueException
+from std_srvs.srv import Trigger
+
+from ..config import ConfigError
+from ..recording.ros_interop import (StoppableNode, message_type, offered_qos, run,
+                                     subscription_qos, type_hash, usage)
+from ..recording.writer import COMPRESSIONS, Recording, default_output
+
+NODE_NAME = "mcap_recorder"
+#: the twin's topics (relative: resolved in the recorder's namespace), then its inputs and globals
+DEFAULT_TOPICS = ("mass_center/pose", "mass_center/acceleration", "mass_center/pose_stamped",
+                  "bearing_loads", "stiffness", "damping", "cutting_force", "spindle_config",
+                  "/diagnostics", "/clock")
+ALL_TOPICS = "*"
+#: subscription history (messages queued per topic while the recorder is busy)
+QUEUE_DEPTH = 1000
+#: messages taken from a subscription's queue in one callback
+TAKE_BATCH = 256
+#: how often the ROS graph is searched for the topics to record, s
+DISCOVERY_PERIOD_S = 0.1
+
+#: name -> (default, description); every parameter is read-only (a change needs a restart)
+PARAMETERS = {
+    "output": ("", "MCAP file (*.mcap; splits continue as <stem>_1.mcap, ...) or bag directory "
+                   "(<dir>/<dir>_0.mcap, ... + metadata.yaml); '' = ./spindle_<UTC time>.mcap"),
+    "topics": (list(DEFAULT_TOPICS), "topics to record, relative names in the node's namespace; "
+                                     "['*'] = every topic discovered"),
+    "compression": ("zstd", "chunk compression: " + ", ".join(COMPRESSIONS)),
+    "chunk_size": (1 << 20, "chunk size before compression, bytes"),
+    "flush_interval": (1.0, "the chunk in progress is written out this often, s"),
+    "max_file_size": (0, "split when a file reaches this size, bytes (0 = no limit)"),
+    "max_duration": (0.0, "split when a file spans this much log time, s (0 = no limit)"),
+}
+
+
+def _bad(name: str, value, allowed: str) -> ConfigError:
+    return ConfigError(f"parameter '{name}' = {value!r}: must be {allowed}")
+
+
+class McapRecorder(StoppableNode):
+    """Records the configured topics into a :class:`~rotor_bearing_sim.recording.writer.Recording`."""
+
+    def __init__(self):
+        super().__init__(NODE_NAME)
+        p = self._read_parameters()
+        try:
+            self._recording = Recording(p["output"] or default_output(), p["compression"],
+                                        p["chunk_size"], p["max_file_size"],
+                                        int(p["max_duration"] * 1e9))
+        except OSError as e:
+            raise _bad("output", p["output"], f"a new file or an empty directory ({e})") from None
+        topics = p["topics"]
+        self._all = list(topics) == [ALL_TOPICS]
+        self._wanted = set() if self._all else {self.resolve_topic_name(t) for t in topics}
+        self._recorded = {}
+        self._skipped: set[str] = set()
+        self._paused = False
+        steady = Clock(clock_type=ClockType.STEADY_TIME)  # timers run whatever use_sim_time says
+        self._discovery = self.create_timer(DISCOVERY_PERIOD_S, self._discover, clock=steady)
+        self._flush = self.create_timer(p["flush_interval"], self._recording.flush, clock=steady)
+        self.create_service(Trigger, "~/pause", self._on_pause)
+        self.create_service(Trigger, "~/resume", self._on_resume)
+        self.create_service(Trigger, "~/split", self._on_split)
+        self.get_logger().info(
+            f"recording {'every topic' if self._all else ', '.join(sorted(self._wanted))} "
+            f"into {self._recording.paths[0]}")
+        self._discover()
+
+    def _read_parameters(self) -> dict:
+        values = {}
+        for name, (default, description) in PARAMETERS.items():
+            descriptor = ParameterDescriptor(description=description, read_only=True,
+                                             dynamic_typing=isinstance(default, float))
+            try:
+                values[name] = self.declare_parameter(name, default, descriptor).value
+            except (InvalidParameterTypeException, InvalidParameterValueException) as e:
+                kind = {str: "a string", list: "a list of strings", int: "an integer",
+                        float: "a number"}[type(default)]
+                raise ConfigError(f"parameter '{name}': must be {kind} ({e})") from None
+        v = values
+        topics = v["topics"]
+        if isinstance(topics, str):
+            topics = [topics]
+        if not (isinstance(topics, (list, tuple)) and topics
+                and all(isinstance(t, str) and t for t in topics)):
+            raise _bad("topics", topics, "a non-empty list of topic names, or ['*']")
+        v["topics"] = list(topics)
+        if v["compression"] not in COMPRESSIONS:
+            raise _bad("compression", v["compression"], "one of " + ", ".join(COMPRESSIONS))
+        if v["chunk_size"] < 1:
+            raise _bad("chunk_size", v["chunk_size"], "a positive number of bytes")
+        if v["max_file_size"] < 0:
+            raise _bad("max_file_size", v["max_file_size"], ">= 0 bytes")
+        for name, low_open in (("flush_interval", True), ("max_duration", False)):
+            value = v[name]
+            if isinstance(value, bool) or not isinstance(value, (int, float)) or not (
+                    value > 0 if low_open else value >= 0):
+                raise _bad(name, value, "a number of seconds " + ("> 0" if low_open else ">= 0"))
+            v[name] = float(value)
+        return v
+
+    # --- discovery --------------------------------------------------------------------------------
+    def _wants(self, topic: str) -> bool:
+        if self._all:  # hidden topics stay out, as with `ros2 bag record --all`
+            return not any(token.startswith("_") for token in topic.split("/"))
+        return topic in self._wanted
+
+    def _discover(self) -> None:
+        for topic, _types in self.get_topic_names_and_types():
+            if topic in self._recorded or topic in self._skipped or not self._wants(topic):
+                continue
+            endpoints = self.get_publishers_info_by_topic(topic)
+            if endpoints:  # the QoS to request is only known once a publisher is there
+                self._subscribe(topic, endpoints)
+        if not self._all and self._wanted <= set(self._recorded) | self._skipped:
+            self._discovery.cancel()
+
+    def _subscribe(self, topic: str, endpoints) -> None:
+        types = sorted({e.topic_type for e in endpoints})
+        if len(types) > 1:
+            self.get_logger().warning(f"{topic}: publishers of several types {types}; "
+                                      f"recording {types[0]}")
+        type_name = types[0]
+        try:
+            msg_class = message_type(type_name)
+        except LookupError as e:
+            self.get_logger().warning(f"{topic}: not recorded: {e}")
+            self._skipped.add(topic)
+            return
+        offered = offered_qos([e for e in endpoints if e.topic_type == type_name])
+        self._recording.add_topic(topic, type_name, offered, type_hash(endpoints, type_name))
+        qos = subscription_qos(offered, QUEUE_DEPTH)
+        self._recorded[topic] = self.create_subscription(
+            msg_class, topic, partial(self._on_message, topic), qos, raw=True)
+        self.get_logger().info(f"recording {topic} ({type_name}, "
+                               f"{qos.reliability.name.lower()}, {qos.durability.name.lower()})")
+
+    # --- messages ---------------------------------------------------------------------------------
+    def _on_message(self, topic: str, data: bytes, info: dict) -> None:
+        """Record this message and the ones queued behind it (up to TAKE_BATCH): taking them
+        here rather than one per executor cycle is what lets the recorder keep up."""
+        self.callbacks_run += 1
+        self._record(topic, data, info)
+        sub = self._recorded[topic]
+        with sub.handle:
+            for _ in range(TAKE_BATCH):
+                taken = sub.handle.take_message(sub.msg_type, True)
+                if taken is None:
+                    break
+                self._record(topic, *taken)
+
+    def _record(self, topic: str, data: bytes, info: dict) -> None:
+        if not self._paused:
+            self._recording.write(topic, self.get_clock().now().nanoseconds,
+                                  info["source_timestamp"], data)
+
+    def _on_pause(self, _request, response):
+        response.success, response.message = True, ("already paused" if self._paused
+                                                     else "paused")
+        self._paused = True
+        return response
+
+    def _on_resume(self, _request, response):
+        response.success, response.message = True, ("recording" if self._paused
+                                                     else "was not paused")
+        self._paused = False
+        return response
+
+    def _on_split(self, _request, response):
+        path = self._recording.split(self.get_clock().now().nanoseconds)
+        response.success, response.message = True, str(path)
+        self.get_logger().info(f"continuing in {path}")
+        return response
+
+    # --- end ----------------------------------------------------------------------------------------
+    def stop(self) -> None:
+        self._discovery.cancel()
+        self._flush.cancel()
+
+    def close(self) -> None:
+        self._recording.close()
+        counts = self._recording.received
+        paths = self._recording.paths
+        where = str(paths[0]) + (f" (+{len(paths) - 1} split files)" if len(paths) > 1 else "")
+        per_topic = ", ".join(f"{t}: {n}" for t, n in sorted(counts.items())) or "no topics"
+        self.get_logger().info(f"recorded {sum(counts.values())} messages into {where}; "
+                               f"{per_topic}")
+
+
+def main(args=None) -> int:
+    return run(NODE_NAME, McapRecorder, args, usage(NODE_NAME, __doc__, PARAMETERS))
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -1,0 +1,230 @@
+"""PNG figures of a signal and its spectrum (matplotlib, Agg): time trace, amplitude spectrum
+with the characteristic lines marked and named, x–y orbit (Fig 9a), spectrogram.
+
+Each ``plot_*`` function draws into a given Axes; :func:`analysis_figure` composes them.
+Values are SI; axes show them with an SI prefix (µm, MN/m, ...).
+"""
+from __future__ import annotations
+
+import math
+import re
+from typing import Mapping, Sequence
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+from matplotlib.figure import Figure  # noqa: E402
+from matplotlib.transforms import blended_transform_factory  # noqa: E402
+
+from .model.spectra import Peak  # noqa: E402
+
+_PREFIXES = {-12: "p", -9: "n", -6: "µ", -3: "m", 0: "", 3: "k", 6: "M", 9: "G"}
+#: colour of each family of characteristic lines
+FAMILY_COLOURS = {"shaft": "tab:blue", "bearing": "tab:red", "sideband": "tab:purple",
+                  "natural": "tab:green"}
+
+
+def si_scale(values, unit: str) -> tuple[float, str]:
+    """(factor, prefixed unit) so that ``values × factor`` has its largest magnitude in
+    [1, 1000); no prefix for an empty unit or all-zero values."""
+    peak = float(np.max(np.abs(values))) if np.size(values) else 0.0
+    if not unit or not peak > 0.0 or not math.isfinite(peak):
+        return 1.0, unit
+    exp = min(max(3 * math.floor(math.log10(peak) / 3.0), -12), 9)
+    return 10.0 ** -exp, _PREFIXES[exp] + unit
+
+
+def line_family(name: str) -> str:
+    """'shaft' (n·f_s), 'sideband' (f_o ± n·f_s), 'natural' (f_n*) or 'bearing'."""
+    base = name.rsplit(".", 1)[-1]
+    if base.startswith("f_n"):
+        return "natural"
+    if "f_o" in base and "f_s" in base:
+        return "sideband"
+    if base.endswith("f_s"):
+        return "shaft"
+    return "bearing"
+
+
+def pretty(name: str) -> str:
+    """A line name as mathtext: '2f_o' → '$2f_o$', 'f_n3' → '$f_{n3}$', 'bpfi' → 'BPFI'."""
+    prefix, _, base = name.rpartition(".")
+    prefix = prefix + "." if prefix else ""
+    if base in ("bpfi", "bsf"):
+        return prefix + base.upper()
+    return prefix + "$" + re.sub(r"f_(n\d+)", r"f_{\1}", base) + "$"
+
+
+def plot_trace(ax, t, x, name: str, unit: str) -> None:
+    """x(t) minus its mean, the mean given above the axes."""
+    t = np.asarray(t, dtype=float)
+    x = np.asarray(x, dtype=float)
+    mean = float(x.mean())
+    k, u = si_scale(x - mean, unit)
+    km, um = si_scale([mean], unit)
+    ax.plot(t, (x - mean) * k, lw=0.6, color="0.15")
+    ax.set_title(f"{name}: mean {mean * km:.4g} {um}".rstrip(), loc="left", fontsize=8)
+    ax.set_xlabel("time (s)")
+    ax.set_ylabel(f"{name} − mean" + (f" ({u})" if u else ""))
+    ax.set_xlim(t[0], t[-1])
+    ax.grid(True, lw=0.3, alpha=0.5)
+
+
+def _spread(xs: Sequence[float], gap: float) -> np.ndarray:
+    """Label positions (axes fraction) near ``xs`` (ascending, in [0, 1]) at least ``gap``
+    apart, kept inside [0, 1] when they fit."""
+    pos = np.array(xs, dtype=float)
+    for i in range(1, pos.size):
+        pos[i] = max(pos[i], pos[i - 1] + gap)
+    if pos.size and pos[-1] > 1.0:
+        pos[-1] = 1.0
+        for i in range(pos.size - 2, -1, -1):
+            pos[i] = min(pos[i], pos[i + 1] - gap)
+    return pos
+
+
+def plot_spectrum(ax, frequencies_hz, amplitudes, name: str, unit: str, *,
+                  lines: Mapping[str, float] | None = None, peaks: Sequence[Peak] = (),
+                  log_amplitude: bool = False, f_max: float | None = None,
+                  table: int = 10, table_ax=None) -> None:
+    """Amplitude spectrum up to ``f_max``. The ``lines`` in range are dotted verticals, named
+    above the axes (colour by :func:`line_family`; bold when a peak carries the name); the
+    ``table`` largest ``peaks`` are numbered markers, listed in ``table_ax`` (an Axes of their
+    own, e.g. beside the spectrum; default: inside ``ax``)."""
+    f = np.asarray(frequencies_hz, dtype=float)
+    a = np.asarray(amplitudes, dtype=float)
+    f_max = float(f[-1]) if f_max is None else min(float(f_max), float(f[-1]))
+    band = f <= f_max
+    k, u = si_scale(a[band][1:] if band.sum() > 1 else a, unit)
+    top = float(a[band].max() * k) or 1.0
+    ax.plot(f[band], a[band] * k, lw=0.8, color="0.1")
+    ax.set_xlim(0.0, f_max)
+    ax.set_xlabel("frequency (Hz)")
+    ax.set_ylabel(f"amplitude of {name}" + (f" ({u})" if u else ""))
+    if log_amplitude:
+        ax.set_yscale("log")
+        ax.set_ylim(top * 1e-6, top * 3.0)
+    else:
+        ax.set_ylim(0.0, top * 1.12)
+    ax.grid(True, lw=0.3, alpha=0.5)
+
+    shown = {n: v for n, v in (lines or {}).items() if v <= f_max}
+    labelled = {p.label for p in peaks if p.label}
+    trans = blended_transform_factory(ax.transData, ax.transAxes)
+    width_px = ax.figure.get_figwidth() * ax.figure.dpi * ax.get_position().width
+    gap = 12.0 / max(width_px, 1.0)  # px between line names
+    for (n, v), x_text in zip(shown.items(), _spread([v / f_max for v in shown.values()], gap)):
+        colour = FAMILY_COLOURS[line_family(n)]
+        strong = n in labelled
+        ax.axvline(v, color=colour, lw=1.0 if strong else 0.6, ls=":",
+                   alpha=0.95 if strong else 0.55)
+        ax.annotate(pretty(n), xy=(v, 1.0), xycoords=trans, xytext=(x_text, 1.06),
+                    textcoords="axes fraction", rotation=90, ha="center", va="bottom",
+                    fontsize=7.5, color=colour, fontweight="bold" if strong else "normal",
+                    arrowprops=dict(arrowstyle="-", color=colour, lw=0.5, shrinkA=0,
+                                    shrinkB=0))
+
+    listed = sorted((p for p in peaks if p.frequency_hz <= f_max),
+                    key=lambda p: -p.amplitude)[:table]
+    for i, p in enumerate(listed, 1):
+        ax.plot(p.frequency_hz, p.amplitude * k, "v", ms=4.5, color="tab:orange", mec="0.2",
+                mew=0.4)
+        ax.annotate(str(i), (p.frequency_hz, p.amplitude * k), xytext=(0, 4),
+                    textcoords="offset points", ha="center", fontsize=7, color="0.2")
+    families = [fam for fam in FAMILY_COLOURS if any(line_family(n) == fam for n in shown)]
+    if families:
+        handles = [plt.Line2D([], [], color=FAMILY_COLOURS[fam], ls=":", lw=1.2, label=fam)
+                   for fam in families]
+        ax.legend(handles=handles, loc="upper right", fontsize=7, framealpha=0.85,
+                  title="lines", title_fontsize=7)
+    if listed:
+        _peak_table(ax if table_ax is None else table_ax, listed, k, u, inside=table_ax is None)
+
+
+def _peak_table(ax, listed: Sequence[Peak], scale: float, unit: str, inside: bool) -> None:
+    """The numbered peaks as a monospace table (inside ``ax`` at the top left, or filling an
+    Axes of its own)."""
+    if inside:
+        x, box = 0.01, dict(fc="white", ec="0.7", alpha=0.85, boxstyle="round")
+    else:
+        ax.set_axis_off()
+        x, box = 0.0, None
+    head = f"amplitude ({unit})" if unit else "amplitude"
+    w = max(len(head), 10)
+    rows = ["peaks, largest first", f"{'#':>2} {'f (Hz)':>9} {head:>{w}}  line"]
+    rows += [f"{i:>2} {p.frequency_hz:9.5g} {p.amplitude * scale:{w}.4g}  {p.label}"
+             for i, p in enumerate(listed, 1)]
+    ax.text(x, 0.98, "\n".join(rows), transform=ax.transAxes, va="top", ha="left",
+            family="monospace", fontsize=7.5, bbox=box)
+
+
+def plot_orbit(ax, x, y, unit: str = "m") -> None:
+    """Orbit y against x (Fig 9a), equal axes, with start and end marked."""
+    x = np.asarray(x, dtype=float)
+    y = np.asarray(y, dtype=float)
+    k, u = si_scale(np.concatenate([x, y]), unit)
+    ax.plot(x * k, y * k, lw=0.5, color="tab:blue")
+    ax.plot(x[0] * k, y[0] * k, "o", ms=4, color="tab:green", label="start")
+    ax.plot(x[-1] * k, y[-1] * k, "s", ms=4, color="tab:red", label="end")
+    ax.set_xlabel(f"x ({u})")
+    ax.set_ylabel(f"y ({u})")
+    ax.set_aspect("equal", adjustable="datalim")
+    ax.margins(0.08)
+    ax.set_title("orbit of the mass centre", fontsize=9)
+    ax.legend(fontsize=7, loc="best")
+    ax.grid(True, lw=0.3, alpha=0.5)
+
+
+def plot_spectrogram(ax, frequencies_hz, times_s, amplitudes, *, f_max: float | None = None,
+                     t0: float = 0.0, lines: Mapping[str, float] | None = None,
+                     dynamic_range_db: float = 80.0) -> None:
+    """Amplitude in dB relative to its maximum (``dynamic_range_db`` shown) over time
+    (``t0`` + segment centres) and frequency; ``lines`` as faint horizontals."""
+    f = np.asarray(frequencies_hz, dtype=float)
+    a = np.asarray(amplitudes, dtype=float)
+    f_max = float(f[-1]) if f_max is None else min(float(f_max), float(f[-1]))
+    band = f <= f_max
+    ref = float(a[band].max()) or 1.0
+    db = 20.0 * np.log10(np.maximum(a[band], ref * 1e-12) / ref)
+    mesh = ax.pcolormesh(t0 + np.asarray(times_s), f[band], db, shading="nearest",
+                         vmin=-dynamic_range_db, vmax=0.0, cmap="magma", rasterized=True)
+    for n, v in (lines or {}).items():
+        if v <= f_max:
+            ax.axhline(v, color=FAMILY_COLOURS[line_family(n)], lw=0.5, ls=":", alpha=0.7)
+    ax.set_ylim(0.0, f_max)
+    ax.set_xlabel("time (s)")
+    ax.set_ylabel("frequency (Hz)")
+    ax.figure.colorbar(mesh, ax=ax, pad=0.01, label="dB re max")
+
+
+def analysis_figure(t, x, frequencies_hz, amplitudes, *, name: str, unit: str, title: str = "",
+                    lines: Mapping[str, float] | None = None, peaks: Sequence[Peak] = (),
+                    log_amplitude: bool = False, f_max: float | None = None,
+                    orbit: tuple[np.ndarray, np.ndarray] | None = None,
+                    spectrogram: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None
+                    ) -> Figure:
+    """Time trace over the spectrum; ``orbit`` (x, y in m) adds an orbit panel on the right,
+    ``spectrogram`` (frequencies, times, amplitudes from spectra.spectrogram) a bottom panel."""
+    heights = [1.0, 1.6] + ([1.3] if spectrogram is not None else [])
+    fig = plt.figure(figsize=(13.0, 2.6 * sum(heights)), layout="constrained")
+    grid = fig.add_gridspec(len(heights), 2, height_ratios=heights, width_ratios=[3.0, 1.1])
+    plot_trace(fig.add_subplot(grid[0, 0]), t, x, name, unit)
+    spec_ax = fig.add_subplot(grid[1, 0] if orbit is not None else grid[1, :])
+    plot_spectrum(spec_ax, frequencies_hz, amplitudes, name, unit, lines=lines, peaks=peaks,
+                  log_amplitude=log_amplitude, f_max=f_max, table_ax=fig.add_subplot(grid[0, 1]))
+    if orbit is not None:
+        plot_orbit(fig.add_subplot(grid[1, 1]), *orbit)
+    if spectrogram is not None:
+        plot_spectrogram(fig.add_subplot(grid[2, :]), *spectrogram, f_max=f_max,
+                         t0=float(np.asarray(t)[0]), lines=lines)
+    if title:
+        fig.suptitle(title, fontsize=10)
+    return fig
+
+
+def save(fig: Figure, path: str, dpi: int = 130) -> None:
+    """Write ``fig`` as PNG and release it."""
+    fig.savefig(path, dpi=dpi, format="png")
+    plt.close(fig)

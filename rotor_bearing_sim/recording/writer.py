@@ -1,0 +1,224 @@
+"""Writing recordings (no ROS here): one MCAP file in rosbag2's layout (:class:`Ros2McapFile`)
+and a recording that splits into numbered files (:class:`Recording`).
+
+Output naming: a path ending in ``.mcap`` is a file (splits continue as ``<stem>_1.mcap``,
+``<stem>_2.mcap``, ...); any other path is a rosbag2 bag directory ``<dir>/<name>_0.mcap``,
+``<name>_1.mcap``, ... with ``metadata.yaml`` (rewritten at each split and at the end).
+"""
+from __future__ import annotations
+
+import os
+from dataclasses import dataclass
+from datetime import datetime, timezone
+from pathlib import Path
+from typing import BinaryIO
+
+from mcap.writer import CompressionType, Writer
+
+from . import ros2_mcap as fmt
+from .ros2_mcap import FileStats, TopicStats
+
+COMPRESSIONS = {"zstd": CompressionType.ZSTD, "lz4": CompressionType.LZ4,
+                "none": CompressionType.NONE}
+
+
+#: message record (opcode, length, channel id, sequence, log time, publish time) and its entry
+#: in the chunk's message index (log time, offset), bytes
+_MESSAGE_RECORD_OVERHEAD = 1 + 8 + 2 + 4 + 8 + 8 + 16
+
+
+def default_output(now: datetime | None = None) -> str:
+    """``./spindle_<UTC time>.mcap``."""
+    now = now or datetime.now(timezone.utc)
+    return f"spindle_{now.astimezone(timezone.utc):%Y%m%dT%H%M%SZ}.mcap"
+
+
+class Ros2McapFile:
+    """One MCAP file as rosbag2 writes it. Chunked; :meth:`flush` ends the chunk in progress
+    and hands everything to the OS, so a reader sees every message written before it even if
+    the process dies afterwards."""
+
+    def __init__(self, path: Path, compression: str = "zstd", chunk_size: int = 1 << 20):
+        self.path = path
+        self._stream: BinaryIO = open(path, "xb")  # never overwrite a recording
+        self._writer = Writer(self._stream, chunk_size=chunk_size,
+                              compression=COMPRESSIONS[compression])
+        self._writer.start(profile=fmt.PROFILE, library="rotor_bearing_sim mcap_recorder")
+        self._schemas: dict[str, int] = {}
+        self._sequence: dict[int, int] = {}
+        self._written = self._stream.tell()
+        self._pending = 0  # bytes of the chunk in progress (uncompressed, estimated)
+        self.closed = False
+
+    def add_channel(self, topic: TopicStats) -> int:
+        schema_id = self._schemas.get(topic.type)
+        if schema_id is None:
+            encoding, text = fmt.message_definition(topic.type)
+            schema_id = self._writer.register_schema(topic.type, encoding, text.encode())
+            self._schemas[topic.type] = schema_id
+        channel_id = self._writer.register_channel(
+            topic.name, fmt.MESSAGE_ENCODING, schema_id,
+            {fmt.QOS_KEY: fmt.qos_profiles_yaml(topic.offered_qos),
+             fmt.TYPE_HASH_KEY: topic.type_hash})
+        self._sequence[channel_id] = 0
+        return channel_id
+
+    def write(self, channel_id: int, log_time_ns: int, publish_time_ns: int, data: bytes) -> None:
+        seq = self._sequence[channel_id]
+        self._sequence[channel_id] = seq + 1
+        self._writer.add_message(channel_id, log_time_ns, data, publish_time_ns, seq)
+        written = self._stream.tell()
+        if written != self._written:  # the writer has just ended a chunk
+            self._written, self._pending = written, 0
+        else:
+            self._pending += len(data) + _MESSAGE_RECORD_OVERHEAD
+
+    def flush(self) -> None:
+        self._writer.flush()
+        self._written, self._pending = self._stream.tell(), 0
+
+    @property
+    def size(self) -> int:
+        """Bytes in the file so far, the chunk in progress counted uncompressed."""
+        return self._written + self._pending
+
+    def close(self, serialized_metadata: str) -> None:
+        """The ``rosbag2`` metadata record, the summary, the footer."""
+        if self.closed:
+            return
+        self._writer.add_metadata(fmt.METADATA_RECORD, {fmt.METADATA_KEY: serialized_metadata})
+        self._writer.finish()
+        self._stream.close()
+        self.closed = True
+
+
+@dataclass
+class _Topic:
+    stats: TopicStats
+    latched: bool  # transient-local: its last message opens every split file
+    last: tuple[int, bytes] | None = None  # (publish time ns, data)
+    channel_id: int = 0
+    received: int = 0
+
+
+class Recording:
+    """A recording into one file or a series of split files.
+
+    ``max_file_size`` (bytes) and ``max_duration_ns`` (log time) close the current file and open
+    the next one (0: no limit). Each new split file starts with the last message of every
+    transient-local topic (stamped with the split time), so every file describes itself.
+    """
+
+    def __init__(self, output: str | os.PathLike, compression: str = "zstd",
+                 chunk_size: int = 1 << 20, max_file_size: int = 0, max_duration_ns: int = 0):
+        out = Path(output)
+        self.directory_mode = out.suffix != ".mcap"
+        if self.directory_mode:
+            if out.exists() and (not out.is_dir() or any(out.iterdir())):
+                raise FileExistsError(f"{out} exists and is not an empty directory")
+            out.mkdir(parents=True, exist_ok=True)
+        else:
+            if out.exists():
+                raise FileExistsError(f"{out} exists")
+            out.parent.mkdir(parents=True, exist_ok=True)
+        self._out = out
+        self._compression = compression
+        self._chunk_size = chunk_size
+        self.max_file_size = max_file_size
+        self.max_duration_ns = max_duration_ns
+        self._topics: dict[str, _Topic] = {}
+        self.files: list[FileStats] = []
+        self._file_topics: dict[str, int] = {}  # topic -> messages in the current file
+        self._file: Ros2McapFile | None = None
+        self._file_start_ns: int | None = None
+        self._open_next()
+
+    # --- files ----------------------------------------------------------------------------------
+    @property
+    def paths(self) -> list[Path]:
+        return [self._path(i) for i in range(len(self.files))]
+
+    def _path(self, index: int) -> Path:
+        if self.directory_mode:
+            return self._out / f"{self._out.name}_{index}.mcap"
+        if index == 0:
+            return self._out
+        return self._out.with_name(f"{self._out.stem}_{index}.mcap")
+
+    def _open_next(self) -> None:
+        path = self._path(len(self.files))
+        self._file = Ros2McapFile(path, self._compression, self._chunk_size)
+        self.files.append(FileStats(path.name))
+        self._file_topics = {}
+        self._file_start_ns = None
+        for topic in self._topics.values():
+            topic.channel_id = self._file.add_channel(topic.stats)
+            self._file_topics[topic.stats.name] = 0
+
+    def _close_file(self) -> None:
+        file_stats = self.files[-1]
+        topics = [TopicStats(t.stats.name, t.stats.type, t.stats.offered_qos, t.stats.type_hash,
+                             self._file_topics.get(name, 0)) for name, t in self._topics.items()]
+        self._file.close(fmt.bag_metadata_yaml(topics, [file_stats]))
+        if self.directory_mode:
+            self._write_bag_metadata()
+
+    def _write_bag_metadata(self) -> None:
+        topics = [TopicStats(t.stats.name, t.stats.type, t.stats.offered_qos, t.stats.type_hash,
+                             t.stats.message_count) for t in self._topics.values()]
+        text = fmt.bag_metadata_yaml(topics, self.files, top_key=True)
+        tmp = self._out / "metadata.yaml.tmp"
+        tmp.write_text(text, encoding="utf-8")
+        tmp.replace(self._out / "metadata.yaml")
+
+    def split(self, now_ns: int) -> Path:
+        """Close the current file and continue in the next; returns the new file's path."""
+        self._close_file()
+        self._open_next()
+        for topic in self._topics.values():
+            if topic.latched and topic.last is not None:
+                self._write(topic, now_ns, *topic.last)
+        return self._file.path
+
+    # --- topics and messages --------------------------------------------------------------------
+    def add_topic(self, name: str, type_name: str, offered_qos: tuple[fmt.Qos, ...],
+                  type_hash: str) -> None:
+        latched = bool(offered_qos) and all(q.durability == "transient_local"
+                                            for q in offered_qos)
+        topic = _Topic(TopicStats(name, type_name, tuple(offered_qos), type_hash), latched)
+        topic.channel_id = self._file.add_channel(topic.stats)
+        self._topics[name] = topic
+        self._file_topics[name] = 0
+
+    def write(self, topic_name: str, log_time_ns: int, publish_time_ns: int, data: bytes) -> None:
+        topic = self._topics[topic_name]
+        if (self.max_duration_ns and self._file_start_ns is not None
+                and log_time_ns - self._file_start_ns >= self.max_duration_ns):
+            self.split(log_time_ns)
+        topic.received += 1
+        if topic.latched:
+            topic.last = (publish_time_ns, data)
+        self._write(topic, log_time_ns, publish_time_ns, data)
+        if self.max_file_size and self._file.size >= self.max_file_size:
+            self.split(log_time_ns)
+
+    def _write(self, topic: _Topic, log_time_ns: int, publish_time_ns: int, data: bytes) -> None:
+        self._file.write(topic.channel_id, log_time_ns, publish_time_ns, data)
+        if self._file_start_ns is None:
+            self._file_start_ns = log_time_ns
+        self.files[-1].add(log_time_ns)
+        topic.stats.message_count += 1
+        self._file_topics[topic.stats.name] += 1
+
+    def flush(self) -> None:
+        self._file.flush()
+
+    def close(self) -> None:
+        if not self._file.closed:
+            self._close_file()
+
+    @property
+    def received(self) -> dict[str, int]:
+        """Messages received per topic (split repeats of transient-local messages excluded)."""
+        return {name: t.received for name, t in self._topics.items()}
+

@@ -1,0 +1,15 @@
+"""Test-session set-up shared by every test module.
+
+DDS isolation (before anything imports rclpy): ROS 2 traffic stays on this machine and each test
+run picks its own domain, derived from the PID (100-199, below the 232 limit), unless the caller
+exported one. Numba's compiled kernels are cached in the repository's ``.numba_cache`` so that
+CLI subprocesses start quickly.
+"""
+import os
+from pathlib import Path
+
+REPO = Path(__file__).resolve().parent.parent
+
+os.environ.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
+os.environ.setdefault("ROS_DOMAIN_ID", str(100 + os.getpid() % 100))
+os.environ.setdefault("NUMBA_CACHE_DIR", str(REPO / ".numba_cache"))

@@ -1,0 +1,108 @@
+"""The installed command-line tools, run as a user runs them (console scripts in a subprocess):
+normative JSON keys, readable tables, and exit code 2 with one line naming the bad argument or
+parameter, never a traceback."""
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+REPO = Path(__file__).resolve().parent.parent
+BIN = Path(sys.executable).parent
+CONFIG = REPO / "config"
+
+
+def cli(name, *args):
+    exe = BIN / name
+    assert exe.exists(), f"console script {exe} missing: pip install -e . first"
+    return subprocess.run([str(exe), *map(str, args)], capture_output=True, text=True,
+                          cwd=REPO, timeout=300)
+
+
+def test_spindle_modes_json():
+    res = cli("spindle_modes", "--speed-rpm", "0", "1000", "--json")
+    assert res.returncode == 0, res.stderr
+    out = json.loads(res.stdout)
+    assert len(out["stiffness_matrix"]) == 5 and all(len(r) == 5 for r in out["stiffness_matrix"])
+    assert [m["speed_rpm"] for m in out["modes"]] == [0.0, 1000.0]
+    for mode in out["modes"]:
+        f = mode["frequencies_hz"]
+        assert len(f) == 5 and f == sorted(f) and f[0] > 0.0
+    assert out["operating_point"]["kind"] == "equilibrium"
+    assert out["operating_point"]["q"][1] < 0.0  # the rotor sags under gravity (−Y_s)
+
+
+def test_spindle_modes_table_and_operating_point_zero():
+    res = cli("spindle_modes", "--config", CONFIG / "grinding_spindle.yaml",
+              "--operating-point", "zero", "-p", "model.preload_equation:=paper")
+    assert res.returncode == 0, res.stderr
+    assert "q = 0 (preload only)" in res.stdout
+    assert "stiffness matrix K^cg" in res.stdout
+    assert "1010.26" in res.stdout and "1558.31" in res.stdout  # Table 9 (0.25 % below)
+
+
+def test_bearing_stiffness_json_acbb_7039():
+    res = cli("bearing_stiffness", "--config", CONFIG / "acbb_7039.yaml",
+              "--load", 500, 500, 2000, 1, 1, "--json")
+    assert res.returncode == 0, res.stderr
+    out = json.loads(res.stdout)
+    assert len(out["displacement"]) == 5
+    k = out["stiffness_matrix"]
+    assert len(k) == 5 and all(len(r) == 5 for r in k)
+    assert len(out["ball_loads"]) == len(out["contact_angles_deg"]) == 12
+    assert all(p >= 0.0 for p in out["ball_loads"]) and min(out["ball_loads"]) == 0.0
+    assert all(k[i][i] > 0.0 for i in range(5))
+
+
+def test_bearing_stiffness_table():
+    res = cli("bearing_stiffness", "--config", CONFIG / "grinding_spindle.yaml",
+              "--bearing", "right", "--load", 0, -50, 100, 0, 0, "--cage-angle-deg", 5)
+    assert res.returncode == 0, res.stderr
+    assert "bearing 'right'" in res.stdout and "stiffness matrix K^b" in res.stdout
+    balls = res.stdout.split("balls:\n", 1)[1].strip().splitlines()
+    assert balls[0].split()[:3] == ["ball", "angle_deg", "load_N"] and len(balls) == 1 + 16
+
+
+def test_spindle_demo_runs_and_notes_ignored_options():
+    res = cli("spindle_demo", "--duration", 1, "--out", "ignored_dir")
+    assert res.returncode == 0, res.stderr
+    assert "natural frequencies" in res.stdout
+    assert "ignored" in res.stderr
+    assert not (REPO / "ignored_dir").exists()
+
+
+@pytest.mark.parametrize("name, args, names", [
+    ("spindle_modes", ["--speed-rpm", "fast"], "--speed-rpm"),
+    ("spindle_modes", ["--speed-rpm", "-10"], "--speed-rpm"),
+    ("spindle_modes", ["--coupling", "half"], "--coupling"),
+    ("spindle_modes", ["--operating-point", "max"], "--operating-point"),
+    ("spindle_modes", ["--bogus"], "--bogus"),
+    ("spindle_modes", ["-p", "bearings.left.ball_count:=2"], "bearings.left.ball_count"),
+    ("spindle_modes", ["-p", "speed_rpm=5"], "speed_rpm=5"),
+    ("spindle_modes", ["--config", "missing.yaml"], "missing.yaml"),
+    ("bearing_stiffness", ["--load", "0", "0", "100", "0", "0"], "--config"),
+    ("bearing_stiffness", ["--config", "config/acbb_7039.yaml", "--load", "1", "2"], "--load"),
+    ("bearing_stiffness", ["--config", "config/acbb_7039.yaml", "--load", "0", "0", "x", "0", "0"],
+     "--load"),
+    ("bearing_stiffness", ["--config", "config/acbb_7039.yaml", "--bearing", "front",
+                           "--load", "0", "0", "100", "0", "0"], "--bearing"),
+    ("bearing_stiffness", ["--config", "config/acbb_7039.yaml", "--load", "0", "0", "-2000", "0",
+                           "0"], "bearing 'test' under load"),
+    ("bearing_stiffness", ["--config", "config/acbb_7039.yaml", "--load", "0", "0", "1e9", "0",
+                           "0"], "crushed"),
+    ("spindle_demo", ["--duration", "soon"], "--duration"),
+])
+def test_bad_input_gives_one_line_and_exit_2(name, args, names):
+    res = cli(name, *args)
+    assert res.returncode == 2
+    assert "Traceback" not in res.stderr
+    lines = res.stderr.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith(f"{name}: error: ") and names in lines[0]
+    assert res.stdout == ""
+
+
+@pytest.mark.parametrize("name", ["spindle_modes", "bearing_stiffness", "spindle_demo"])
+def test_help(name):
+    res = cli(name, "--help")
+    assert res.returncode == 0 and "usage:" in res.stdout and "--config" in res.stdout

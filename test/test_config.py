@@ -1,0 +1,123 @@
+"""The configuration schema: shipped parameter files, and one clear error per bad value naming
+the parameter (and, for a range, the allowed range)."""
+from pathlib import Path
+
+import pytest
+import yaml
+
+from rotor_bearing_sim.config import (ConfigError, SpindleConfig, bearing_spec, config_from_yaml,
+                                      global_spec, load_config, parse_parameters,
+                                      read_params_file, shipped_config, to_yaml)
+from rotor_bearing_sim.model import Rotor
+
+CONFIG_DIR = Path(__file__).resolve().parent.parent / "config"
+SHIPPED = ("grinding_spindle.yaml", "acbb_7039.yaml", "skf6002_rotor.yaml", "table3_bearing.yaml")
+
+
+def test_grinding_spindle_file_is_the_embedded_default():
+    assert load_config(CONFIG_DIR / "grinding_spindle.yaml") == SpindleConfig()
+    assert load_config() == SpindleConfig()
+
+
+@pytest.mark.parametrize("name", SHIPPED)
+def test_shipped_files_parse_and_build(name):
+    cfg = load_config(CONFIG_DIR / name)
+    rotor = Rotor(cfg)
+    assert len(rotor.bearings) >= 2
+    assert config_from_yaml(to_yaml(cfg)) == cfg
+    assert Path(shipped_config(name)).name == name
+
+
+@pytest.mark.parametrize("name", SHIPPED)
+def test_shipped_files_type_floats_as_floats(name):
+    """ROS 2 types a parameter by its YAML literal: a float written as 100 would be an integer
+    parameter and clash with the node's declaration."""
+    for key, value in read_params_file(CONFIG_DIR / name).items():
+        parts = key.split(".")
+        spec = (bearing_spec(parts[2]) if parts[0] == "bearings" and len(parts) == 3
+                else global_spec(key))
+        assert spec is not None, key
+        if spec.kind is float:
+            assert isinstance(value, float), f"{name}: {key} = {value!r} is not a float literal"
+        if spec.kind is list and spec.length:
+            assert all(isinstance(v, float) for v in value), f"{name}: {key} = {value!r}"
+
+
+def test_shipped_file_values():
+    """Spot checks of the values the paper gives (Tables 1, 3, 4)."""
+    b7039 = load_config(CONFIG_DIR / "acbb_7039.yaml").bearings[0]
+    assert (b7039.ball_count, b7039.contact_angle_deg, b7039.preload) == (12, 40.0, 0.0)
+    assert b7039.pitch_diameter == pytest.approx(2 * 0.03625)
+    skf = load_config(CONFIG_DIR / "skf6002_rotor.yaml")
+    rotor = Rotor(skf)
+    assert rotor.mass * 9.81 == pytest.approx(6.0)
+    assert sum(v * v for v in rotor.unbalance_force(2000.0, 0.3)[:2]) ** 0.5 == pytest.approx(0.9)
+    assert skf.bearings[0].hertz_constant == 7.055e9
+    table3 = Rotor(load_config(CONFIG_DIR / "table3_bearing.yaml"))
+    freqs = table3.characteristic_frequencies(table3.config.speed_rpm)
+    assert freqs["f_c"] == pytest.approx(25.625, rel=1e-6)
+    assert freqs["f_o"] == pytest.approx(230.625, rel=1e-6)
+
+
+# (flat parameters, text the error must contain)
+BAD_PARAMETERS = [
+    ({"speed_rpm": -1.0}, "parameter 'speed_rpm' = -1.0: must be a number in [0, 200000]"),
+    ({"speed_rpm": "fast"}, "parameter 'speed_rpm' = 'fast'"),
+    ({"rotor.mass": 0.0}, "parameter 'rotor.mass' = 0.0: must be a number in (0, 100000]"),
+    ({"rotor.gravity": [0.0, -9.81]}, "parameter 'rotor.gravity'"),
+    ({"model.cage_rotation": "yes"}, "parameter 'model.cage_rotation' = 'yes': must be true or false"),
+    ({"model.preload_equation": "sin"}, "must be one of consistent, paper"),
+    ({"model.coupling": "diagonal"}, "parameter 'model.coupling' = 'diagonal'"),
+    ({"nonsense": 1}, "unknown parameter 'nonsense'"),
+    ({"bearings.left.ball_count": 2}, "parameter 'bearings.left.ball_count' = 2: must be an integer in [3, 200]"),
+    ({"bearings.left.ball_count": 16.5}, "parameter 'bearings.left.ball_count' = 16.5"),
+    ({"bearings.middle.preload": 50.0}, "unknown parameter 'bearings.middle.preload'"),
+    ({"bearings.names": ["front", "rear"]}, "parameter 'bearings.front.position' is missing"),
+    ({"bearings.names": ["left"]}, "parameter 'bearings.names' = ['left']: need at least two bearings"),
+    ({"bearings.names": ["left", "left"]}, "parameter 'bearings.names' = ['left', 'left']"),
+    ({"bearings.right.position": -0.0875}, "at different positions"),
+    ({"bearings.left.outer_groove_radius": 0.003}, "parameter 'bearings.left.outer_groove_radius' = 0.003"),
+    ({"bearings.left.inner_groove_radius": 0.00397}, "parameter 'bearings.left.inner_groove_radius' = 0.00397: must exceed half the ball diameter"),
+    ({"bearings.left.pitch_diameter": 0.007}, "parameter 'bearings.left.pitch_diameter' = 0.007"),
+    ({"bearings.left.diametral_clearance": 1e-5}, "parameter 'bearings.left.contact_angle_deg' = 15.0: must be 0"),
+    ({"bearings.left.diametral_clearance": 0.005, "bearings.left.contact_angle_deg": 0.0},
+     "parameter 'bearings.left.diametral_clearance' = 0.005: must be below 4·S_o"),
+]
+
+
+@pytest.mark.parametrize("flat, message", BAD_PARAMETERS)
+def test_bad_parameter_names_itself(flat, message):
+    with pytest.raises(ConfigError) as err:
+        parse_parameters(flat)
+    assert message in str(err.value)
+    assert "\n" not in str(err.value)
+
+
+def test_paper_preload_equation_needs_a_contact_angle():
+    cfg = parse_parameters({"model.preload_equation": "paper",
+                            "bearings.left.contact_angle_deg": 0.0})
+    with pytest.raises(ConfigError, match="parameter 'model.preload_equation' = 'paper'"):
+        Rotor(cfg)
+
+
+def test_override_syntax_and_values():
+    cfg = load_config(None, ["bearings.left.preload:=70.0", "speed_rpm:=300"])
+    assert cfg.bearing("left").preload == 70.0 and cfg.speed_rpm == 300.0
+    with pytest.raises(ConfigError, match="override 'speed_rpm=300': expected NAME:=VALUE"):
+        load_config(None, ["speed_rpm=300"])
+
+
+def test_bad_files(tmp_path):
+    with pytest.raises(ConfigError, match="cannot read parameters file"):
+        load_config(tmp_path / "missing.yaml")
+    broken = tmp_path / "broken.yaml"
+    broken.write_text("spindle_sim: [unclosed\n")
+    with pytest.raises(ConfigError, match="is not valid YAML"):
+        load_config(broken)
+    other = tmp_path / "other.yaml"
+    other.write_text(yaml.safe_dump({"other_node": {"ros__parameters": {"speed_rpm": 1.0}}}))
+    with pytest.raises(ConfigError, match="no 'spindle_sim: ros__parameters:' section"):
+        load_config(other)
+    wildcard = tmp_path / "wildcard.yaml"
+    wildcard.write_text(yaml.safe_dump({"/**": {"ros__parameters": {"speed_rpm": 250.0}}}))
+    assert load_config(wildcard).speed_rpm == 250.0

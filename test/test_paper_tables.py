@@ -1,0 +1,92 @@
+"""Acceptance against the paper's Tables 8-10 (grinding spindle of Table 6, preload 100 N),
+through ``spindle_modes`` on ``config/grinding_spindle.yaml`` at ``--operating-point zero``."""
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from rotor_bearing_sim.cli import spindle_modes
+
+CONFIG = str(Path(__file__).resolve().parent.parent / "config" / "grinding_spindle.yaml")
+
+# Damro-1 columns, ascending: axial, bounce ×2, rock ×2 (Hz)
+TABLE_8 = [431.719, 1012.767, 1012.767, 1561.536, 1561.536]  # 0 rpm
+TABLE_9 = [431.719, 1012.693, 1012.841, 1560.902, 1562.171]  # 1000 rpm
+TABLE_10_0 = [431.719, 1083.251, 1083.251, 1513.493, 1513.493]  # K_inc, 0 rpm
+TABLE_10_1000 = [431.719, 1083.251, 1083.251, 1512.785, 1514.201]  # K_inc, 1000 rpm
+
+
+def modes(capsys, *extra):
+    argv = ["--config", CONFIG, "--operating-point", "zero", "--speed-rpm", "0", "1000",
+            "--json", *extra]
+    assert spindle_modes.main(argv) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert [m["speed_rpm"] for m in out["modes"]] == [0.0, 1000.0]
+    return out
+
+
+def relative_error(got, want):
+    return np.max(np.abs(np.asarray(got) - want) / np.asarray(want))
+
+
+@pytest.mark.parametrize("equation, tol", [("paper", 0.005), ("consistent", 0.015)])
+def test_full_stiffness_tables_8_and_9(capsys, equation, tol):
+    out = modes(capsys, "-p", f"model.preload_equation:={equation}")
+    assert relative_error(out["modes"][0]["frequencies_hz"], TABLE_8) <= tol
+    assert relative_error(out["modes"][1]["frequencies_hz"], TABLE_9) <= tol
+
+
+@pytest.mark.parametrize("equation, tol", [("paper", 0.005), ("consistent", 0.015)])
+def test_diagonal_stiffness_table_10(capsys, equation, tol):
+    out = modes(capsys, "--coupling", "diagonal", "-p", f"model.preload_equation:={equation}")
+    assert out["coupling"] == "diagonal"
+    k = np.asarray(out["stiffness_matrix"])
+    assert np.array_equal(k, np.diag(np.diag(k)))
+    assert relative_error(out["modes"][0]["frequencies_hz"], TABLE_10_0) <= tol
+    assert relative_error(out["modes"][1]["frequencies_hz"], TABLE_10_1000) <= tol
+
+
+def split(mode, lo, hi):
+    """f_hi − f_lo of a mode pair, checking the pair is backward (lower) then forward."""
+    assert mode["whirl"][lo] == "backward" and mode["whirl"][hi] == "forward"
+    return mode["frequencies_hz"][hi] - mode["frequencies_hz"][lo]
+
+
+def test_gyroscopic_split_sign_and_size(capsys):
+    """At 1000 rpm the backward mode lies below the forward one, by the paper's amount ±10 %."""
+    full = modes(capsys, "-p", "model.preload_equation:=paper")["modes"][1]
+    assert split(full, 1, 2) == pytest.approx(TABLE_9[2] - TABLE_9[1], rel=0.10)
+    assert split(full, 3, 4) == pytest.approx(TABLE_9[4] - TABLE_9[3], rel=0.10)
+    diagonal = modes(capsys, "--coupling", "diagonal", "-p",
+                     "model.preload_equation:=paper")["modes"][1]
+    assert split(diagonal, 3, 4) == pytest.approx(TABLE_10_1000[4] - TABLE_10_1000[3], rel=0.10)
+    # K_inc decouples x and y from the tilts: the bounce pair does not split, and is planar
+    f = diagonal["frequencies_hz"]
+    assert abs(f[2] - f[1]) <= 1e-9 * f[1]
+    assert diagonal["whirl"][1] == diagonal["whirl"][2] == ""
+    assert full["kinds"][0] == diagonal["kinds"][0] == "axial"
+
+
+def test_eq68_cross_check(capsys):
+    """Eq 68 (closed form at zero speed) equals the eigenvalues of H at 0 rpm and the paper's
+    'Exact' column of Table 8."""
+    out = modes(capsys, "-p", "model.preload_equation:=paper")
+    eq = out["eq68_hz"]
+    closed_form = [eq["axial"], eq["bounce"], eq["bounce"], eq["rock"], eq["rock"]]
+    assert out["modes"][0]["frequencies_hz"] == pytest.approx(closed_form, rel=1e-9)
+    assert relative_error(closed_form, TABLE_8) <= 0.005
+
+
+def test_axial_mode_independent_of_speed_and_coupling(capsys):
+    full = modes(capsys, "-p", "model.preload_equation:=paper")
+    diagonal = modes(capsys, "--coupling", "diagonal", "-p", "model.preload_equation:=paper")
+    axial = [m["frequencies_hz"][0] for out in (full, diagonal) for m in out["modes"]]
+    assert np.ptp(axial) <= 1e-9 * axial[0]
+
+
+def test_diagonal_coupling_moves_bounce_up_and_rock_down(capsys):
+    """Section 3.4.1: K_inc raises the bounce and lowers the rock frequency."""
+    full = modes(capsys)["modes"][0]["frequencies_hz"]
+    diagonal = modes(capsys, "--coupling", "diagonal")["modes"][0]["frequencies_hz"]
+    assert diagonal[1] > full[1] and diagonal[3] < full[3]

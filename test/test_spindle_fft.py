@@ -1,0 +1,338 @@
+"""spindle_fft and rotor_bearing_sim.logs on synthetic MCAP logs in the twin's layout, written
+with mcap_ros2's writer (ros2msg schemas, CDR): JSON keys, lines from the recorded
+spindle_config, PNGs, and one-line errors with exit code 2."""
+import json
+import math
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+from mcap_ros2.writer import Writer
+
+from rotor_bearing_sim.cli import spindle_fft
+from rotor_bearing_sim.config import DOF_NAMES, load_config, to_yaml
+from rotor_bearing_sim.logs import LogError, McapLog, parse_element
+from rotor_bearing_sim.model import Rotor
+
+SEP = "=" * 80
+ARRAY_MSG = ("MultiArrayLayout layout\nfloat64[] data\n"
+             f"{SEP}\nMSG: std_msgs/MultiArrayLayout\nMultiArrayDimension[] dim\n"
+             f"uint32 data_offset\n{SEP}\nMSG: std_msgs/MultiArrayDimension\n"
+             "string label\nuint32 size\nuint32 stride\n")
+STRING_MSG = "string data\n"
+
+RATE = 2000.0  # Hz, sample rate of the synthetic twin
+PUBLISH = 100.0  # Hz, array messages
+MATRIX_RATE = 500.0  # Hz, stiffness messages
+DURATION = 4.0  # s
+A_S, A_O = 2.0e-6, 3.0e-7  # m, y amplitudes at f_s and f_o
+K0, DK = 5.0e6, 4.0e4  # N/rad, K_35 mean and its f_o variation
+T0_NS = 1_700_000_000_000_000_000
+
+
+def _array(rows: np.ndarray, columns: str) -> dict:
+    r, c = rows.shape
+    return {"layout": {"dim": [{"label": "sample", "size": r, "stride": r * c},
+                               {"label": columns, "size": c, "stride": c}], "data_offset": 0},
+            "data": rows.ravel().tolist()}
+
+
+def _matrix(m: np.ndarray) -> dict:
+    labels = ",".join(DOF_NAMES)
+    return {"layout": {"dim": [{"label": labels, "size": 5, "stride": 25},
+                               {"label": labels, "size": 5, "stride": 5}], "data_offset": 0},
+            "data": m.ravel().tolist()}
+
+
+def write_log(path, cfg=None, namespace="", config=True, pose=True, stiffness=True,
+              gap=False, chunk_size=1024 * 1024):
+    """A log of the twin: mass_center/pose with y = A_S sin 2πf_s t + A_O sin 2πf_o t and
+    x = A_S cos 2πf_s t, stiffness with K_35 = K0 + DK sin 2πf_o t, spindle_config."""
+    cfg = cfg or load_config(overrides=[f"simulation.sample_rate:={RATE}"])
+    fr = Rotor(cfg).characteristic_frequencies(cfg.speed_rpm)
+    f_s, f_o = fr["f_s"], fr["f_o"]
+    n = int(DURATION * RATE)
+    t = np.arange(n) / RATE
+    if gap:
+        t[n // 2:] += 0.05
+    y = A_S * np.sin(2 * math.pi * f_s * t) + A_O * np.sin(2 * math.pi * f_o * t) - 2.3e-7
+    x = A_S * np.cos(2 * math.pi * f_s * t)
+    rows = np.column_stack([t, x, y, np.zeros(n), np.zeros(n), np.zeros(n)])
+    with open(path, "wb") as f:
+        w = Writer(f, chunk_size=chunk_size)
+        arr = w.register_msgdef("std_msgs/msg/Float64MultiArray", ARRAY_MSG)
+        txt = w.register_msgdef("std_msgs/msg/String", STRING_MSG)
+        if config:
+            w.write_message(f"{namespace}/spindle_config", txt, {"data": to_yaml(cfg)},
+                            log_time=T0_NS, publish_time=T0_NS)
+        per = int(RATE / PUBLISH)
+        for k in range(0, n, per) if pose else ():
+            ns = T0_NS + int(round((t[k] + 1.0 / PUBLISH) * 1e9))
+            w.write_message(f"{namespace}/mass_center/pose", arr,
+                            _array(rows[k:k + per], "t,x,y,z,theta_x,theta_y"),
+                            log_time=ns, publish_time=ns)
+        for k in range(int(DURATION * MATRIX_RATE)) if stiffness else ():
+            tk = k / MATRIX_RATE
+            m = np.diag([1e7, 1e7, 2e6, 3e4, 3e4])
+            m[2, 4] = m[4, 2] = K0 + DK * math.sin(2 * math.pi * f_o * tk)
+            ns = T0_NS + int(round(tk * 1e9))
+            w.write_message(f"{namespace}/stiffness", arr, _matrix(m), log_time=ns + 1000,
+                            publish_time=ns)
+        w.finish()
+    return f_s, f_o
+
+
+@pytest.fixture(scope="module")
+def log(tmp_path_factory):
+    path = tmp_path_factory.mktemp("fft") / "twin.mcap"
+    f_s, f_o = write_log(path, namespace="/spindle")
+    return str(path), f_s, f_o
+
+
+def run_json(capsys, *argv):
+    assert spindle_fft.main([*argv, "--json"]) == 0
+    return json.loads(capsys.readouterr().out)
+
+
+def test_pose_spectrum_json(log, capsys):
+    path, f_s, f_o = log
+    res = run_json(capsys, path, "--topic", "mass_center/pose", "--column", "y")
+    for key in ("frequency_resolution_hz", "peaks", "characteristic_frequencies_hz"):
+        assert key in res
+    assert res["topic"] == "/spindle/mass_center/pose"
+    assert res["frequency_resolution_hz"] == pytest.approx(1.0 / DURATION)
+    assert res["sample_rate_hz"] == pytest.approx(RATE)
+    lines = res["characteristic_frequencies_hz"]
+    assert lines["f_s"] == pytest.approx(f_s) and lines["f_o"] == pytest.approx(f_o)
+    for name in ("f_c", "bpfi", "bsf", "2f_s", "2f_o", "f_o+f_s", "f_o-2f_s", "f_n1"):
+        assert name in lines
+    assert all(set(p) == {"frequency_hz", "amplitude", "label"} for p in res["peaks"])
+    top = res["peaks"][:2]
+    assert [p["label"] for p in top] == ["f_s", "f_o"]
+    assert top[0]["amplitude"] == pytest.approx(A_S, rel=0.01)
+    assert top[1]["amplitude"] == pytest.approx(A_O, rel=0.01)
+    assert abs(top[0]["frequency_hz"] - f_s) < res["frequency_resolution_hz"]
+
+
+def test_natural_frequencies_from_recorded_config(log, capsys):
+    path, _, _ = log
+    res = run_json(capsys, path)
+    modes = res["natural_modes"]
+    assert [m["kind"] for m in modes] == ["axial"] + ["lateral"] * 4
+    lines = res["characteristic_frequencies_hz"]
+    assert all(lines[m["name"]] == m["frequency_hz"] for m in modes
+               if m["frequency_hz"] <= RATE / 2)
+    assert "f_n2" not in lines  # the lateral modes near 1 kHz are above Nyquist here
+    assert 300.0 < lines["f_n1"] < 600.0  # the axial mode near 428 Hz at 1000 rpm
+
+
+def test_speed_from_recorded_config(tmp_path, capsys):
+    """Lines follow the recorded speed, not the default configuration."""
+    cfg = load_config(overrides=[f"simulation.sample_rate:={RATE}", "speed_rpm:=1500.0"])
+    path = tmp_path / "fast.mcap"
+    f_s, f_o = write_log(path, cfg)
+    res = run_json(capsys, str(path))
+    assert res["speed_rpm"] == 1500.0
+    assert res["characteristic_frequencies_hz"]["f_s"] == pytest.approx(25.0)
+    assert [p["label"] for p in res["peaks"][:2]] == ["f_s", "f_o"]
+
+
+def test_stiffness_element(log, capsys):
+    path, f_s, f_o = log
+    res = run_json(capsys, path, "--element", "3,5")
+    assert res["signal"] == "K_35" and res["unit"] == "N/rad"
+    assert res["time_source"] == "publish_time"
+    assert res["sample_rate_hz"] == pytest.approx(MATRIX_RATE)
+    top = res["peaks"][0]
+    assert top["label"] == "f_o"
+    assert top["amplitude"] == pytest.approx(DK, rel=0.01)
+    by_name = run_json(capsys, path, "--topic", "stiffness", "--element", "theta_y,z")
+    assert by_name["peaks"][0]["amplitude"] == pytest.approx(top["amplitude"])
+
+
+def test_window(log, capsys):
+    path, _, _ = log
+    res = run_json(capsys, path, "--start", "1", "--end", "3")
+    assert res["start_s"] == pytest.approx(1.0) and res["end_s"] == pytest.approx(3.0)
+    assert res["samples"] == int(2 * RATE) + 1
+    assert res["frequency_resolution_hz"] == pytest.approx(RATE / res["samples"])
+
+
+def test_text_output(log, capsys):
+    path, _, _ = log
+    assert spindle_fft.main([path]) == 0
+    out = capsys.readouterr().out
+    assert "resolution 0.25 Hz" in out and "f_s" in out and "1000 rpm" in out
+
+
+def test_without_config(tmp_path, capsys):
+    path = tmp_path / "bare.mcap"
+    write_log(path, config=False)
+    assert spindle_fft.main([str(path), "--json"]) == 0
+    captured = capsys.readouterr()
+    res = json.loads(captured.out)
+    assert res["characteristic_frequencies_hz"] == {}
+    assert all(p["label"] == "" for p in res["peaks"])
+    assert "no spindle_config" in captured.err
+
+
+def _png_ok(path):
+    data = path.read_bytes()
+    assert data[:8] == b"\x89PNG\r\n\x1a\n"
+    import matplotlib.image as mpimg
+
+    img = mpimg.imread(str(path))
+    assert img.shape[0] > 400 and img.shape[1] > 800
+    # non-trivial: many distinct colours, not a blank canvas
+    assert len(np.unique(img[..., :3].reshape(-1, 3), axis=0)) > 50
+    return img
+
+
+def test_plots(log, tmp_path, capsys):
+    path, _, _ = log
+    out = tmp_path / "pose.png"
+    assert spindle_fft.main([path, "--plot", str(out), "--orbit", "--spectrogram",
+                             "--log-amplitude"]) == 0
+    full = _png_ok(out)
+    k35 = tmp_path / "k35.png"
+    assert spindle_fft.main([path, "--element", "3,5", "--plot", str(k35)]) == 0
+    plain = _png_ok(k35)
+    assert full.shape[0] > plain.shape[0]  # the spectrogram adds a panel
+    capsys.readouterr()
+
+
+@pytest.mark.parametrize("argv, fragment", [
+    (["missing.mcap"], "no such file"),
+    (["{log}", "--topic", "nope"], "no topic 'nope'"),
+    (["{log}", "--column", "w"], "no column 'w'"),
+    (["{log}", "--element", "6,1"], "--element '6,1'"),
+    (["{log}", "--element", "1"], "--element '1'"),
+    (["{log}", "--element", "x,phi"], "'phi'"),
+    (["{log}", "--topic", "mass_center/pose", "--element", "1,1"], "not a matrix topic"),
+    (["{log}", "--topic", "stiffness", "--column", "y"], "not a sample array"),
+    (["{log}", "--topic", "spindle_config"], "not std_msgs/msg/Float64MultiArray"),
+    (["{log}", "--start", "3", "--end", "2"], "--start 3 must be below --end 2"),
+    (["{log}", "--start", "10"], "--start/--end"),
+    (["{log}", "--orbit"], "--orbit needs --plot"),
+    (["{log}", "--element", "1,1", "--plot", "{tmp}/k.png", "--orbit"], "--orbit"),
+    (["{log}", "--plot", "/nonexistent/dir/x.png"], "does not exist"),
+    (["{log}", "--column", "y", "--element", "1,1"], "not allowed with"),
+    (["{log}", "--peaks", "0"], "--peaks"),
+    (["{log}", "--start", "nan"], "not finite"),
+    (["{log}", "--spectrogram", "--plot", "{tmp}/s.png", "--segment", "100"], "--segment"),
+])
+def test_bad_arguments(log, tmp_path, capsys, argv, fragment):
+    argv = [a.format(log=log[0], tmp=tmp_path) for a in argv]
+    assert spindle_fft.main(argv) == 2
+    captured = capsys.readouterr()
+    lines = captured.err.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith("spindle_fft: error: ")
+    assert fragment in lines[0]
+    assert captured.out == ""
+
+
+def test_console_script_error_is_one_line(tmp_path):
+    proc = subprocess.run([sys.executable, "-m", "rotor_bearing_sim.cli.spindle_fft",
+                           str(tmp_path / "absent.mcap"), "--json"],
+                          capture_output=True, text=True, timeout=120)
+    assert proc.returncode == 2 and proc.stdout == ""
+    assert proc.stderr.strip().splitlines() == [
+        f"spindle_fft: error: {tmp_path / 'absent.mcap'}: no such file or directory"]
+
+
+def test_not_an_mcap(tmp_path, capsys):
+    bad = tmp_path / "bad.mcap"
+    bad.write_text("hello")
+    assert spindle_fft.main([str(bad)]) == 2
+    assert "not an MCAP file" in capsys.readouterr().err
+
+
+def test_gap_in_samples(tmp_path, capsys):
+    path = tmp_path / "gap.mcap"
+    write_log(path, gap=True)
+    assert spindle_fft.main([str(path)]) == 2
+    assert "not uniform" in capsys.readouterr().err
+    assert spindle_fft.main([str(path), "--end", "1.9", "--json"]) == 0
+
+
+def test_topic_resolution(tmp_path, capsys):
+    path = tmp_path / "plain.mcap"
+    write_log(path)
+    log = McapLog(path)
+    assert log.resolve("mass_center/pose") == "/mass_center/pose"
+    assert log.config_topic("/mass_center/pose") == "/spindle_config"
+    two = tmp_path / "two.mcap"
+    with open(two, "wb") as f:
+        w = Writer(f)
+        arr = w.register_msgdef("std_msgs/msg/Float64MultiArray", ARRAY_MSG)
+        for ns in ("/a", "/b"):
+            w.write_message(f"{ns}/mass_center/pose", arr, _array(np.zeros((1, 6)), "t,x,y,z,"
+                                                                   "theta_x,theta_y"),
+                            log_time=T0_NS, publish_time=T0_NS)
+        w.finish()
+    assert spindle_fft.main([str(two)]) == 2
+    assert "ambiguous" in capsys.readouterr().err
+    assert McapLog(two).resolve("/b/mass_center/pose") == "/b/mass_center/pose"
+
+
+def test_truncated_log(tmp_path, capsys):
+    """A recording cut short (no summary, partial last chunk) still gives its complete
+    messages."""
+    path = tmp_path / "full.mcap"
+    write_log(path, stiffness=False, chunk_size=32 * 1024)
+    data = path.read_bytes()
+    cut = tmp_path / "cut.mcap"
+    cut.write_bytes(data[: int(len(data) * 0.7)])
+    log = McapLog(cut)
+    rows = log.array("mass_center/pose")
+    assert log.truncated
+    assert 0 < len(rows.data) < DURATION * RATE
+    assert np.all(np.diff(rows.t) > 0)
+
+
+def test_split_recording_directory(tmp_path, capsys):
+    """A bag directory of numbered files reads as one log."""
+    folder = tmp_path / "bag"
+    folder.mkdir()
+    whole = tmp_path / "whole.mcap"
+    write_log(whole, stiffness=False)
+    rows = McapLog(whole).array("mass_center/pose").data
+    half = len(rows) // 2
+    for i, part in enumerate((rows[:half], rows[half:])):
+        with open(folder / f"spindle_{i}.mcap", "wb") as f:
+            w = Writer(f)
+            arr = w.register_msgdef("std_msgs/msg/Float64MultiArray", ARRAY_MSG)
+            if i == 0:
+                txt = w.register_msgdef("std_msgs/msg/String", STRING_MSG)
+                w.write_message("/spindle_config", txt, {"data": to_yaml(load_config(
+                    overrides=[f"simulation.sample_rate:={RATE}"]))}, log_time=T0_NS)
+            for k in range(0, len(part), 20):
+                ns = T0_NS + int(part[k, 0] * 1e9)
+                w.write_message("/mass_center/pose", arr,
+                                _array(part[k:k + 20], "t,x,y,z,theta_x,theta_y"),
+                                log_time=ns, publish_time=ns)
+            w.finish()
+    log = McapLog(folder)
+    assert len(log.files) == 2
+    assert np.array_equal(log.array("mass_center/pose").data, rows)
+    res = run_json(capsys, str(folder))
+    assert res["samples"] == len(rows) and res["peaks"][0]["label"] == "f_s"
+
+
+def test_logs_api(log):
+    path, _, _ = log
+    lg = McapLog(path)
+    assert lg.topics["/spindle/stiffness"] == "std_msgs/msg/Float64MultiArray"
+    pose = lg.array("mass_center/pose")
+    assert pose.columns == ("t", "x", "y", "z", "theta_x", "theta_y")
+    assert pose.data.shape == (int(DURATION * RATE), 6)
+    assert np.allclose(np.diff(pose.t), 1.0 / RATE)
+    k = lg.matrices("stiffness")
+    assert k.matrices.shape == (int(DURATION * MATRIX_RATE), 5, 5)
+    assert k.t[0] == 0.0 and k.t[-1] == pytest.approx((len(k.t) - 1) / MATRIX_RATE)
+    assert np.array_equal(k.element(*parse_element("3,5")), k.matrices[:, 2, 4])
+    (when, cfg), = lg.configs(near="/spindle/mass_center/pose")
+    assert cfg.speed_rpm == 1000.0 and cfg.simulation.sample_rate == RATE
+    with pytest.raises(LogError, match="no column"):
+        pose.column("q")
