@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import math
 import os
+import re
 from dataclasses import dataclass, field, fields, replace
 from typing import Any, Iterable, Mapping, Sequence
 
@@ -22,6 +23,23 @@ DOF_NAMES = ("x", "y", "z", "theta_x", "theta_y")
 LOAD_NAMES = ("fx", "fy", "fz", "mx", "my")
 #: parameters every ROS 2 node has; accepted and ignored by the schema
 ROS_BUILTIN_PARAMETERS = ("use_sim_time", "start_type_description_service")
+
+
+class _Loader(yaml.SafeLoader):
+    """YAML 1.1 loader that also reads ``18e-6`` as a number, as the ROS 2 parameter parser
+    (YAML 1.2) does."""
+
+
+_Loader.yaml_implicit_resolvers = {k: list(v) for k, v in
+                                   yaml.SafeLoader.yaml_implicit_resolvers.items()}
+_Loader.add_implicit_resolver(
+    "tag:yaml.org,2002:float",
+    re.compile(r"^[-+]?(?:[0-9]+(?:\.[0-9]*)?|\.[0-9]+)(?:[eE][-+]?[0-9]+)?$"),
+    list("-+0123456789."))
+
+
+def _load_yaml(stream):
+    return yaml.load(stream, Loader=_Loader)  # noqa: S506 - a SafeLoader subclass
 
 
 class ConfigError(ValueError):
@@ -421,7 +439,7 @@ def read_params_file(path: str | os.PathLike, node_name: str = NODE_NAME) -> dic
     """The flat parameters of ``node_name`` (or the ``/**`` wildcard) in a ROS 2 params file."""
     try:
         with open(path, encoding="utf-8") as f:
-            doc = yaml.safe_load(f)
+            doc = _load_yaml(f)
     except OSError as e:
         raise ConfigError(f"cannot read parameters file '{path}': {e.strerror}") from None
     except yaml.YAMLError as e:
@@ -450,7 +468,7 @@ def parse_override(text: str) -> tuple[str, Any]:
         raise ConfigError(f"parameter override '{text}': expected NAME:=VALUE")
     name, raw = text.split(":=", 1)
     try:
-        value = yaml.safe_load(raw) if raw.strip() else raw
+        value = _load_yaml(raw) if raw.strip() else raw
     except yaml.YAMLError:
         value = raw
     return name.strip(), value
@@ -504,7 +522,7 @@ def to_yaml(cfg: SpindleConfig, node_name: str = NODE_NAME) -> str:
 def config_from_yaml(text: str, node_name: str = NODE_NAME) -> SpindleConfig:
     """Inverse of :func:`to_yaml` (e.g. a recorded ``spindle_config`` message)."""
     try:
-        doc = yaml.safe_load(text)
+        doc = _load_yaml(text)
     except yaml.YAMLError as e:
         raise ConfigError(f"configuration text is not valid YAML: {e}") from None
     return parse_parameters(params_from_document(doc, "configuration text", node_name))

@@ -60,8 +60,9 @@ class Samples:
     """One batch of output samples (N rows).
 
     ``t`` (N, s); ``q``, ``qd``, ``qdd`` (N×5: m, rad and their rates); ``bearing_loads``
-    (N×nb×5: total load on each outer ring including preload, N and N·m); ``stiffness`` and
-    ``damping`` (N×5×5 K^cg, D^cg, SI) when requested, else None.
+    (N×nb×5: total load on each outer ring including preload, N and N·m); when requested,
+    ``stiffness`` and ``damping`` (M×5×5 K^cg, D^cg, SI) at the rows ``matrix_rows`` (M) of
+    the batch, else None.
     """
 
     t: np.ndarray
@@ -71,6 +72,7 @@ class Samples:
     bearing_loads: np.ndarray
     stiffness: np.ndarray | None = None
     damping: np.ndarray | None = None
+    matrix_rows: np.ndarray | None = None
 
 
 @njit(**JIT)
@@ -204,13 +206,15 @@ def _matrices_at(q, phi, sv, params, rings, tmat, work, kout, dout):
 
 @njit(**JIT, fastmath=FASTMATH, inline="always")
 def _integrate(restoring, state, t0, phi0, h, steps_per_sample, rates, sv, params, rings,
-               preload, tmat, work, out_t, out_q, out_qd, out_qdd, out_loads, want_matrices, out_k, out_d):
+               preload, tmat, work, out_t, out_q, out_qd, out_qdd, out_loads, every, first, out_k,
+               out_d):
     """Advance ``state`` (10: q, q̇; updated in place) by len(out_t) samples of
     ``steps_per_sample`` RK4 steps of h seconds from time t0 and shaft angle φs = phi0.
 
     Sample i is the state at t0 + i·steps_per_sample·h, before the steps that follow it. The
     angles are exact (sin/cos) at each sample and advanced by rotation within it. The four
-    stages are written out: no array views are made in the loop.
+    stages are written out: no array views are made in the loop. K^cg and D^cg are written to
+    out_k, out_d at the samples whose global index (first + i) is a multiple of ``every`` (> 0).
     Returns (status, samples completed, time of the failure or end, ball deformation).
     """
     nb = params.shape[0]
@@ -241,6 +245,7 @@ def _integrate(restoring, state, t0, phi0, h, steps_per_sample, rates, sv, param
     n_samples = out_t.shape[0]
     sixth = h / 6.0
     step = 0
+    j = 0  # rows of out_k, out_d written
     for i in range(n_samples):
         for k in range(steps_per_sample):
             t = t0 + step * h
@@ -260,13 +265,14 @@ def _integrate(restoring, state, t0, phi0, h, steps_per_sample, rates, sv, param
                 for b in range(nb):
                     for m in range(5):
                         out_loads[i, b, m] = loads[b, m]
-                if want_matrices:
+                if every > 0 and (first + i) % every == 0:
                     _matrices_at(q, phi0 + omega * (t - t0), sv, params, rings, tmat, work, kout,
                                  dout)
                     for m in range(5):
                         for n in range(5):
-                            out_k[i, m, n] = kout[m, n]
-                            out_d[i, m, n] = dout[m, n]
+                            out_k[j, m, n] = kout[m, n]
+                            out_d[j, m, n] = dout[m, n]
+                    j += 1
             if not dmax <= maxdef:
                 state[:5] = q
                 state[5:] = qd
@@ -304,22 +310,22 @@ def _integrate(restoring, state, t0, phi0, h, steps_per_sample, rates, sv, param
 
 @njit(**JIT, fastmath=FASTMATH)
 def _integrate_nonlinear(state, t0, phi0, h, steps_per_sample, rates, sv, params, rings, preload,
-                         tmat, work, out_t, out_q, out_qd, out_qdd, out_loads, want_matrices,
+                         tmat, work, out_t, out_q, out_qd, out_qdd, out_loads, every, first,
                          out_k, out_d):
     """:func:`_integrate` with the nonlinear ball forces, compiled as one loop."""
     return _integrate(_nonlinear_load, state, t0, phi0, h, steps_per_sample, rates, sv, params,
                       rings, preload, tmat, work, out_t, out_q, out_qd, out_qdd, out_loads,
-                      want_matrices, out_k, out_d)
+                      every, first, out_k, out_d)
 
 
 @njit(**JIT, fastmath=FASTMATH)
 def _integrate_quasi_linear(state, t0, phi0, h, steps_per_sample, rates, sv, params, rings,
                             preload, tmat, work, out_t, out_q, out_qd, out_qdd, out_loads,
-                            want_matrices, out_k, out_d):
+                            every, first, out_k, out_d):
     """:func:`_integrate` with the quasi-linear restoring force (Eq 67)."""
     return _integrate(_quasi_linear_load, state, t0, phi0, h, steps_per_sample, rates, sv,
                       params, rings, preload, tmat, work, out_t, out_q, out_qd, out_qdd,
-                      out_loads, want_matrices, out_k, out_d)
+                      out_loads, every, first, out_k, out_d)
 
 
 @njit(**JIT)
@@ -372,6 +378,7 @@ class Simulator:
         self._update_load()
         self.time = 0.0
         self.shaft_angle = 0.0
+        self.sample_index = 0
         self.state = np.zeros(10)
         self.equilibrium = (static_equilibrium(r) if sim.initial_state == "equilibrium"
                             else np.zeros(5))
@@ -417,24 +424,31 @@ class Simulator:
     def cage_angles(self) -> np.ndarray:
         return self.rotor.cage_angles(self.shaft_angle)
 
-    def run(self, n_samples: int, record_matrices: bool = False) -> Samples:
+    def run(self, n_samples: int, matrices_every: int = 0) -> Samples:
         """Advance ``n_samples`` output samples; returns them (the first is the current state).
-        Raises :class:`DivergenceError` (state left at the last good step)."""
+
+        ``matrices_every`` > 0 also records K^cg and D^cg at every sample whose running index
+        (counted since construction, see ``sample_index``) is a multiple of it; 1 = every
+        sample. Raises :class:`DivergenceError` (state left at the last good step)."""
         n = int(n_samples)
+        every = int(matrices_every)
         nb = len(self.rotor.bearings)
         t = np.empty(n)
         q = np.empty((n, 5))
         qd = np.empty((n, 5))
         qdd = np.empty((n, 5))
         loads = np.empty((n, nb, 5))
-        k = np.empty((n if record_matrices else 0, 5, 5))
+        rows = (np.flatnonzero((self.sample_index + np.arange(n)) % every == 0) if every > 0
+                else np.empty(0, dtype=np.int64))
+        k = np.empty((rows.size, 5, 5))
         d = np.empty_like(k)
         status, done, t_end, dmax = self._integrator(
             self.state, self.time, self.shaft_angle, self.step, self.steps_per_sample,
-            self._rates, self._sv, self._params, self._rings, self._preload, self._tmat, self._work, t, q, qd, qdd,
-            loads, record_matrices, k, d)
+            self._rates, self._sv, self._params, self._rings, self._preload, self._tmat,
+            self._work, t, q, qd, qdd, loads, every, self.sample_index, k, d)
         self.shaft_angle += self._sv[S_OMEGA] * (t_end - self.time)
         self.time = t_end
+        self.sample_index += done
         if status == STATUS_CRUSHED:
             raise DivergenceError(f"diverged at t = {t_end:.6f} s: a ball deformation of "
                                   f"{dmax:.3g} m exceeds simulation.max_ball_deformation = "
@@ -442,8 +456,9 @@ class Simulator:
         if status == STATUS_NONFINITE:
             raise DivergenceError(f"diverged at t = {t_end:.6f} s: the state is no longer "
                                   "finite (reduce the step or the load)", t_end)
-        return Samples(t, q, qd, qdd, loads, k if record_matrices else None,
-                       d if record_matrices else None)
+        if every > 0:
+            return Samples(t, q, qd, qdd, loads, k, d, rows)
+        return Samples(t, q, qd, qdd, loads)
 
     def matrices(self) -> tuple[np.ndarray, np.ndarray]:
         """(K^cg, D^cg) at the current state (5×5 each, SI)."""

@@ -10,6 +10,7 @@ from pathlib import Path
 from typing import Iterable, Iterator
 
 import yaml
+from mcap.writer import MCAP0_MAGIC
 from mcap.exceptions import McapError
 from mcap.reader import make_reader
 from mcap.records import Channel, Message, Schema
@@ -56,6 +57,8 @@ class _File:
         self.channels: dict[int, Channel] = {}
         self.schemas: dict[int, Schema] = {}
         with open(path, "rb") as f:
+            if f.read(len(MCAP0_MAGIC)) != MCAP0_MAGIC:
+                raise ValueError(f"{path}: not an MCAP file")
             try:
                 summary = make_reader(f).get_summary()
             except (McapError, ValueError, EOFError):
