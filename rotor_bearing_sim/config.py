@@ -6,7 +6,8 @@ mapping into frozen, validated dataclasses: the model core never sees raw dicts.
 missing value raises :class:`ConfigError` naming the parameter, the value and what is allowed.
 
 The defaults are the embedded grinding spindle of the paper's Table 6 (also shipped as
-``config/grinding_spindle.yaml``).
+``config/grinding_spindle.yaml``), with the unbalance (μa = μb = 18 µm) and ball damping
+(C_v = 40 N·s/m) the paper uses for the same spindle in Section 3.4.
 """
 from __future__ import annotations
 
@@ -89,8 +90,10 @@ GLOBAL_SPECS: tuple[ParamSpec, ...] = (
        0.0, 1e5),
     _P("rotor.gravity", list, [0.0, -9.81, 0.0], "m/s²", "gravity vector in X_s Y_s Z_s",
        length=3),
-    _P("rotor.eccentricity_a", float, 0.0, "m", "mass-centre eccentricity μa (Eq 18)", -0.01, 0.01),
-    _P("rotor.eccentricity_b", float, 0.0, "m", "mass-centre eccentricity μb (Eq 18)", -0.01, 0.01),
+    _P("rotor.eccentricity_a", float, 18e-6, "m", "mass-centre eccentricity μa (Eq 18)", -0.01,
+       0.01),
+    _P("rotor.eccentricity_b", float, 18e-6, "m", "mass-centre eccentricity μb (Eq 18)", -0.01,
+       0.01),
     _P("rotor.static_force", list, [0.0, 0.0, 0.0, 0.0, 0.0], "N, N·m",
        "constant load [Fx, Fy, Fz, Mx, My] at the mass centre (e.g. a belt pull)", length=5),
     _P("rotor.cutting_nose_position", float, 0.2105, "m",
@@ -149,7 +152,8 @@ BEARING_SPECS: tuple[ParamSpec, ...] = (
     _P("poisson_ratio", float, 0.3, "", "Poisson's ratio of balls and rings", 0.0, 0.5),
     _P("hertz_constant", float, 0.0, "N/m^1.5", "load-deflection constant K̄ (Eq 24); 0 = from "
        "Hertz point-contact theory", 0.0, 1e15),
-    _P("damping", float, 0.0, "N·s/m", "viscous damping per ball contact C_v (Eq 55)", 0.0, 1e8),
+    _P("damping", float, 40.0, "N·s/m", "viscous damping per ball contact C_v (Eq 55)", 0.0,
+       1e8),
 )
 
 
@@ -171,7 +175,7 @@ class BearingConfig:
     youngs_modulus: float = 208e9
     poisson_ratio: float = 0.3
     hertz_constant: float = 0.0
-    damping: float = 0.0
+    damping: float = 40.0
 
 
 @dataclass(frozen=True)
@@ -180,8 +184,8 @@ class RotorConfig:
     inertia_diametral: float = 0.05177
     inertia_polar: float = 0.0044
     gravity: tuple[float, float, float] = (0.0, -9.81, 0.0)
-    eccentricity_a: float = 0.0
-    eccentricity_b: float = 0.0
+    eccentricity_a: float = 18e-6
+    eccentricity_b: float = 18e-6
     static_force: tuple[float, float, float, float, float] = (0.0, 0.0, 0.0, 0.0, 0.0)
     cutting_nose_position: float = 0.2105
 

@@ -16,6 +16,7 @@ from geometry_msgs.msg import PoseStamped
 from std_msgs.msg import Float64MultiArray, String
 
 from rotor_bearing_sim.recording.ros2_mcap import INFINITE_NS, Qos
+from rotor_bearing_sim.recording.reader import RecordingReader
 from rotor_bearing_sim.recording.writer import Recording
 from test_mcap_recorder import (BIN, LATCHED, WAIT_S, float_array, nodes,  # noqa: F401
                                 pose, probe, same_cdr, stop_node, wait_until)
@@ -147,3 +148,25 @@ def test_missing_input_is_one_line_and_exit_2(tmp_path):
     assert result.returncode == 2
     lines = result.stderr.strip().splitlines()
     assert len(lines) == 1 and lines[0].startswith("mcap_player: error: parameter 'input'")
+
+
+def test_reads_a_file_its_recorder_never_closed(tmp_path):
+    """A recorder killed after a flush leaves no summary: what was flushed is still played."""
+    path = tmp_path / "rec.mcap"
+    rec = Recording(path, compression="zstd")
+    rec.add_topic("/a", "std_msgs/msg/Float64MultiArray", OFFERED, "")
+    data = [serialize_message(float_array(i)) for i in range(20)]
+    for i, d in enumerate(data[:15]):
+        rec.write("/a", T0 + i * STEP, T0, d)
+    rec.flush()
+    for i, d in enumerate(data[15:], start=15):
+        rec.write("/a", T0 + i * STEP, T0, d)  # in the chunk in progress: lost with the process
+    killed = tmp_path / "killed.mcap"
+    killed.write_bytes(path.read_bytes())
+    rec.close()
+    reader = RecordingReader(killed)
+    assert reader.topics["/a"].type == "std_msgs/msg/Float64MultiArray"
+    assert reader.topics["/a"].offered_qos == OFFERED
+    assert [m for _t, _topic, m in reader.messages()] == data[:15]
+    assert [t for t, *_ in RecordingReader(path).messages(start_ns=T0 + 10 * STEP)] == [
+        T0 + i * STEP for i in range(10, 20)]

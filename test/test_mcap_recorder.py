@@ -24,7 +24,7 @@ from geometry_msgs.msg import PoseStamped, Wrench  # noqa: E402
 from mcap.exceptions import McapError  # noqa: E402
 from mcap.reader import make_reader  # noqa: E402
 from mcap.stream_reader import StreamReader  # noqa: E402
-from mcap.records import Message  # noqa: E402
+from mcap.records import Channel, Message  # noqa: E402
 from mcap_ros2.decoder import DecoderFactory  # noqa: E402
 from rclpy.duration import Duration  # noqa: E402
 from rclpy.executors import SingleThreadedExecutor  # noqa: E402
@@ -143,6 +143,21 @@ def nodes():
 def stop_node(proc: subprocess.Popen, sig=signal.SIGINT, timeout: float = WAIT_S) -> int:
     proc.send_signal(sig)
     return proc.wait(timeout=timeout)
+
+
+def streamed_topics(path: Path) -> list[str]:
+    """Topics of the messages a streaming reader finds in a file still being written."""
+    topics, channels = [], {}
+    with open(path, "rb") as f:
+        try:
+            for record in StreamReader(f).records:
+                if isinstance(record, Channel):
+                    channels[record.id] = record.topic
+                elif isinstance(record, Message):
+                    topics.append(channels[record.channel_id])
+        except McapError:  # the end the recorder has not written yet
+            pass
+    return topics
 
 
 def wait_matched(publishers, count: int = 2) -> None:
@@ -366,9 +381,9 @@ def test_split_by_size_into_a_bag_directory(probe, nodes, tmp_path):
     proc = nodes.start("mcap_recorder", "-p", f"output:={bag}",
                       "-p", f"topics:=['{topic}', '{config_topic}']", "-p", "compression:=none",
                       "-p", f"max_file_size:={limit}", "-p", "chunk_size:=4096",
-                      log=tmp_path / "log.txt")
-    wait_matched([config_pub], count=1)
+                      "-p", "flush_interval:=0.1", log=tmp_path / "log.txt")
     wait_matched([pub])
+    wait_until(lambda: config_topic in streamed_topics(bag / "bag_0.mcap"), "the config")
     for i in range(n):
         pub.publish(float_array(i))
     wait_until(lambda: probe.count(topic) == n, "the probe's messages")

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import sys
 from typing import Callable, Sequence
 
@@ -69,7 +70,7 @@ def print_json(obj) -> None:
 
 def run(prog: str, body: Callable[[], int | None], errors: Sequence[type] = ()) -> int:
     """Run a CLI body; ConfigError, UsageError and the given error types become one line on
-    stderr and exit code 2. Ctrl-C exits 130 without a traceback."""
+    stderr and exit code 2. Ctrl-C exits 130 and a closed pipe 0, without a traceback."""
     try:
         return body() or 0
     except (UsageError, ConfigError, *errors) as e:
@@ -77,3 +78,6 @@ def run(prog: str, body: Callable[[], int | None], errors: Sequence[type] = ()) 
         return EXIT_USAGE
     except KeyboardInterrupt:
         return 130
+    except BrokenPipeError:  # e.g. `spindle_modes --json | head`
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        return 0

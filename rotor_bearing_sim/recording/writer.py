@@ -8,11 +8,14 @@ Output naming: a path ending in ``.mcap`` is a file (splits continue as ``<stem>
 from __future__ import annotations
 
 import os
+import tempfile
 from dataclasses import dataclass
 from datetime import datetime, timezone
 from pathlib import Path
 from typing import BinaryIO
 
+from mcap.data_stream import RecordBuilder
+from mcap.records import ChunkIndex
 from mcap.writer import CompressionType, Writer
 
 from . import ros2_mcap as fmt
@@ -33,6 +36,37 @@ def default_output(now: datetime | None = None) -> str:
     return f"spindle_{now.astimezone(timezone.utc):%Y%m%dT%H%M%SZ}.mcap"
 
 
+class _SpilledChunkIndexes:
+    """Stands in for the mcap Writer's in-memory list of chunk indexes (one per chunk, kept for
+    the summary): each is serialized to a temporary file as its chunk is written and read back
+    only when the summary is, so memory does not grow with the length of a recording."""
+
+    def __init__(self):
+        self._file = tempfile.TemporaryFile()
+
+    def append(self, index: ChunkIndex) -> None:
+        builder = RecordBuilder()
+        index.write(builder)
+        self._file.write(builder.end())
+
+    def __iter__(self):
+        self._file.seek(0)
+        yield _RawRecords(self._file.read())
+
+    def close(self) -> None:
+        self._file.close()
+
+
+class _RawRecords:
+    """Serialized records, written as they are."""
+
+    def __init__(self, data: bytes):
+        self._data = data
+
+    def write(self, builder: RecordBuilder) -> None:
+        builder.write(self._data)
+
+
 class Ros2McapFile:
     """One MCAP file as rosbag2 writes it. Chunked; :meth:`flush` ends the chunk in progress
     and hands everything to the OS, so a reader sees every message written before it even if
@@ -44,6 +78,9 @@ class Ros2McapFile:
         self._writer = Writer(self._stream, chunk_size=chunk_size,
                               compression=COMPRESSIONS[compression])
         self._writer.start(profile=fmt.PROFILE, library="rotor_bearing_sim mcap_recorder")
+        self._spill = _SpilledChunkIndexes()
+        if isinstance(getattr(self._writer, "_Writer__chunk_indices", None), list):
+            self._writer._Writer__chunk_indices = self._spill  # mcap 1.x internals
         self._schemas: dict[str, int] = {}
         self._sequence: dict[int, int] = {}
         self._written = self._stream.tell()
@@ -89,6 +126,7 @@ class Ros2McapFile:
         self._writer.add_metadata(fmt.METADATA_RECORD, {fmt.METADATA_KEY: serialized_metadata})
         self._writer.finish()
         self._stream.close()
+        self._spill.close()
         self.closed = True
 
 
@@ -112,7 +150,7 @@ class Recording:
     def __init__(self, output: str | os.PathLike, compression: str = "zstd",
                  chunk_size: int = 1 << 20, max_file_size: int = 0, max_duration_ns: int = 0):
         out = Path(output)
-        self.directory_mode = out.suffix != ".mcap"
+        self.directory_mode = out.suffix.lower() != ".mcap"
         if self.directory_mode:
             if out.exists() and (not out.is_dir() or any(out.iterdir())):
                 raise FileExistsError(f"{out} exists and is not an empty directory")
