@@ -70,8 +70,9 @@ def test_gyroscopic_split_sign_and_size(capsys):
 
 def test_eq68_cross_check(capsys):
     """Eq 68 (closed form at zero speed) equals the eigenvalues of H at 0 rpm and the paper's
-    'Exact' column of Table 8."""
-    out = modes(capsys, "-p", "model.preload_equation:=paper")
+    'Exact' column of Table 8. Eq 68 is undamped: the ball damping is set to 0."""
+    out = modes(capsys, "-p", "model.preload_equation:=paper", "-p", "bearings.left.damping:=0.0",
+                "-p", "bearings.right.damping:=0.0")
     eq = out["eq68_hz"]
     closed_form = [eq["axial"], eq["bounce"], eq["bounce"], eq["rock"], eq["rock"]]
     assert out["modes"][0]["frequencies_hz"] == pytest.approx(closed_form, rel=1e-9)
