@@ -39,7 +39,7 @@ def test_spindle_modes_table_and_operating_point_zero():
     assert res.returncode == 0, res.stderr
     assert "q = 0 (preload only)" in res.stdout
     assert "stiffness matrix K^cg" in res.stdout
-    assert "1010.26" in res.stdout and "1558.31" in res.stdout  # Table 9 (0.25 % below)
+    assert "1010.24" in res.stdout and "1558.21" in res.stdout  # Table 9, damped (0.25 % below)
 
 
 def test_bearing_stiffness_json_acbb_7039():
