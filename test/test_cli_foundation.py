@@ -39,7 +39,7 @@ def test_spindle_modes_table_and_operating_point_zero():
     assert res.returncode == 0, res.stderr
     assert "q = 0 (preload only)" in res.stdout
     assert "stiffness matrix K^cg" in res.stdout
-    assert "1010.24" in res.stdout and "1558.21" in res.stdout  # Table 9, damped (0.25 % below)
+    assert "1010.236 B" in res.stdout and "1558.215 F" in res.stdout  # Table 9, damped (-0.25 %)
 
 
 def test_bearing_stiffness_json_acbb_7039():
