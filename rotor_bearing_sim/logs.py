@@ -41,6 +41,8 @@ CONFIG_TOPIC = "spindle_config"
 MCAP_MAGIC = b"\x89MCAP0\r\n"  # first 8 bytes of every MCAP file
 
 _DOF_UNITS = {"x": "m", "y": "m", "z": "m", "theta_x": "rad", "theta_y": "rad"}
+#: the twin's K^cg series in the sample layout (columns t, k11, ..., k55) is ``stiffness/samples``
+SAMPLES_SUFFIX = "samples"
 _MATRIX_UNITS = {  # unit of element (row, column) by (row is rotation, column is rotation)
     "stiffness": {(False, False): "N/m", (False, True): "N/rad", (True, False): "N·m/m",
                   (True, True): "N·m/rad"},
@@ -68,10 +70,23 @@ def column_unit(column: str) -> str:
 def element_unit(topic: str, row: str, col: str) -> str:
     """SI unit of element (row, col) of the ``stiffness`` or ``damping`` matrix ('' if the
     topic is neither)."""
-    units = _MATRIX_UNITS.get(topic.rstrip("/").rsplit("/", 1)[-1])
+    units = _MATRIX_UNITS.get(_matrix_kind(topic))
     if units is None:
         return ""
     return units[(row.startswith("theta"), col.startswith("theta"))]
+
+
+def _matrix_kind(topic: str) -> str:
+    """'stiffness' for ``stiffness`` and ``stiffness/samples`` (likewise damping)."""
+    parts = topic.strip("/").split("/")
+    if parts[-1] == SAMPLES_SUFFIX and len(parts) > 1:
+        parts = parts[:-1]
+    return parts[-1]
+
+
+def element_column(row: str, col: str) -> str:
+    """Column label of element (row, col) in a ``stiffness/samples`` topic: 'k35' for K_35."""
+    return f"k{DOF_NAMES.index(row) + 1}{DOF_NAMES.index(col) + 1}"
 
 
 def parse_element(text: str) -> tuple[str, str]:
@@ -95,7 +110,7 @@ def parse_element(text: str) -> tuple[str, str]:
 
 def element_name(topic: str, row: str, col: str) -> str:
     """'K_35' / 'D_12' style name of a matrix element (1-based in q order)."""
-    letter = "D" if topic.rstrip("/").endswith("damping") else "K"
+    letter = "D" if _matrix_kind(topic) == "damping" else "K"
     return f"{letter}_{DOF_NAMES.index(row) + 1}{DOF_NAMES.index(col) + 1}"
 
 

@@ -46,7 +46,7 @@ def _matrix(m: np.ndarray) -> dict:
 
 
 def write_log(path, cfg=None, namespace="", config=True, pose=True, stiffness=True,
-              gap=False, chunk_size=1024 * 1024):
+              gap=False, chunk_size=1024 * 1024, stiffness_samples=False):
     """A log of the twin: mass_center/pose with y = A_S sin 2πf_s t + A_O sin 2πf_o t and
     x = A_S cos 2πf_s t, stiffness with K_35 = K0 + DK sin 2πf_o t, spindle_config."""
     cfg = cfg or load_config(overrides=[f"simulation.sample_rate:={RATE}"])
@@ -79,6 +79,17 @@ def write_log(path, cfg=None, namespace="", config=True, pose=True, stiffness=Tr
             ns = T0_NS + int(round(tk * 1e9))
             w.write_message(f"{namespace}/stiffness", arr, _matrix(m), log_time=ns + 1000,
                             publish_time=ns)
+        if stiffness_samples:  # K^cg in the sample layout, timed by simulation time
+            k35 = K0 + DK * np.sin(2 * math.pi * f_o * t)
+            cols = ["t"] + [f"k{i}{j}" for i in range(1, 6) for j in range(1, 6)]
+            table = np.zeros((n, 26))
+            table[:, 0] = t
+            table[:, cols.index("k35")] = table[:, cols.index("k53")] = k35
+            for k in range(0, n, per):
+                ns = T0_NS + int(round((t[k] + 1.0 / PUBLISH) * 1e9))
+                w.write_message(f"{namespace}/stiffness/samples", arr,
+                                _array(table[k:k + per], ",".join(cols)), log_time=ns,
+                                publish_time=ns)
         w.finish()
     return f_s, f_o
 
@@ -149,6 +160,21 @@ def test_stiffness_element(log, capsys):
     assert top["amplitude"] == pytest.approx(DK, rel=0.01)
     by_name = run_json(capsys, path, "--topic", "stiffness", "--element", "theta_y,z")
     assert by_name["peaks"][0]["amplitude"] == pytest.approx(top["amplitude"])
+
+
+def test_stiffness_samples_preferred(tmp_path, capsys):
+    """With the twin's stiffness/samples series recorded, --element reads it in simulation
+    time at the full sample rate (no aliasing of f_o by the message rate)."""
+    path = tmp_path / "samples.mcap"
+    f_s, f_o = write_log(path, stiffness_samples=True)
+    res = run_json(capsys, str(path), "--element", "3,5")
+    assert res["topic"] == "/stiffness/samples" and res["signal"] == "K_35"
+    assert res["unit"] == "N/rad" and res["time_source"] == "t"
+    assert res["sample_rate_hz"] == pytest.approx(RATE)
+    assert res["peaks"][0]["label"] == "f_o"
+    assert res["peaks"][0]["amplitude"] == pytest.approx(DK, rel=0.01)
+    matrix = run_json(capsys, str(path), "--topic", "stiffness", "--element", "3,5")
+    assert matrix["time_source"] == "publish_time"
 
 
 def test_window(log, capsys):

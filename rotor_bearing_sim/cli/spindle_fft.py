@@ -16,8 +16,8 @@ import sys
 
 import numpy as np
 
-from ..logs import (LogError, McapLog, column_unit, config_at, element_name, element_unit,
-                    parse_element)
+from ..logs import (SAMPLES_SUFFIX, LogError, McapLog, column_unit, config_at, element_column,
+                    element_name, element_unit, parse_element)
 from ..model import spectra
 from . import common
 
@@ -33,10 +33,10 @@ def build_parser() -> common.Parser:
     p.add_argument("log", metavar="LOG.mcap", help="MCAP recording of the twin (a file, or "
                    "the directory of a split recording / rosbag2 bag)")
     p.add_argument("--topic", help="topic, relative names match any namespace (default: "
-                   "mass_center/pose, or stiffness with --element)")
+                   "mass_center/pose; with --element stiffness/samples if recorded, else stiffness)")
     what = p.add_mutually_exclusive_group()
     what.add_argument("--column", help="column label of an array topic (default: y)")
-    what.add_argument("--element", metavar="I,J", help="matrix element of stiffness/damping: "
+    what.add_argument("--element", metavar="I,J", help="matrix element of stiffness[/samples] or damping: "
                       "1-based K_IJ indices in q = [x, y, z, theta_x, theta_y] (3,5 = K_35) "
                       "or DOF names (z,theta_y)")
     p.add_argument("--start", type=common.finite_float, metavar="S",
@@ -86,11 +86,25 @@ def _check_args(args) -> None:
                                 "--element")
 
 
+def _default_matrix_topic(log: McapLog) -> str:
+    """K^cg in simulation time (``stiffness/samples``) if recorded, else ``stiffness``."""
+    try:
+        return log.resolve(f"stiffness/{SAMPLES_SUFFIX}")
+    except LogError:
+        return "stiffness"
+
+
 def _signal(log: McapLog, args):
     """(topic, name, unit, t, values, log_time_ns, time_source, table) of the chosen signal."""
     if args.element:
         row, col = parse_element(args.element)
-        series = log.matrices(args.topic or "stiffness")
+        topic = args.topic or _default_matrix_topic(log)
+        if log.resolve(topic).rstrip("/").endswith("/" + SAMPLES_SUFFIX):
+            table = log.array(topic)
+            return (table.topic, element_name(table.topic, row, col),
+                    element_unit(table.topic, row, col), table.t,
+                    table.column(element_column(row, col)), table.log_time_ns, "t", None)
+        series = log.matrices(topic)
         return (series.topic, element_name(series.topic, row, col),
                 element_unit(series.topic, row, col), series.t, series.element(row, col),
                 series.log_time_ns, "publish_time", None)
