@@ -8,7 +8,10 @@ STAMP   = $(VENV)/.installed
 # DDS traffic stays on this machine; each command picks its own domain unless one is given.
 export ROS_AUTOMATIC_DISCOVERY_RANGE ?= LOCALHOST
 export ROS_DOMAIN_ID ?= 73
-export NUMBA_CACHE_DIR ?= $(CURDIR)/.numba_cache
+# Compiled kernels are cached per version of the model sources: numba checks only the timestamp
+# of a cached function's own file, not of the kernels inlined into it.
+MODEL_HASH := $(shell cat rotor_bearing_sim/model/*.py | sha1sum | cut -c1-12)
+export NUMBA_CACHE_DIR ?= $(CURDIR)/.numba_cache/$(MODEL_HASH)
 
 DURATION ?= 10
 OUT      ?= demo_output

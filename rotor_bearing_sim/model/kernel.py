@@ -81,17 +81,19 @@ def _ball(c, s, x, y, z, tx, ty, rm, sa0, sr0, so, kbar):
     return sr, sa, big_s, delta, kbar * dp * np.sqrt(dp)  # P = K̄ δ^{3/2}
 
 
+@njit(**JIT, inline="always")
+def _constants(params, b):
+    """(r_m, S_o, S_o sin α_o + w_o, S_o cos α_o, K̄, C_v) of bearing b."""
+    return (params[b, P_RM], params[b, P_SO], params[b, P_SA0] + params[b, P_WO],
+            params[b, P_SR0], params[b, P_KBAR], params[b, P_CV])
+
+
 @njit(**JIT, fastmath=FASTMATH, inline="always")
 def _bearing_sum(params, rings, work, b, x, y, z, tx, ty, vx, vy, vz, wx, wy, cos_psi, sin_psi,
                  psid):
     """Σ over the balls of bearing b of (P_j + D_j) e_j: the load on its outer ring (Fx, Fy,
     Fz, Mx, My) at q^b = (x, y, z, tx, ty), q̇^b = (vx, ..., wy). Leaves δ_j in work[b]."""
-    rm = params[b, P_RM]
-    so = params[b, P_SO]
-    sa0 = params[b, P_SA0] + params[b, P_WO]
-    sr0 = params[b, P_SR0]
-    kbar = params[b, P_KBAR]
-    cv = params[b, P_CV]
+    rm, so, sa0, sr0, kbar, cv = _constants(params, b)
     fx = 0.0
     fy = 0.0
     fz = 0.0
@@ -183,12 +185,7 @@ def max_deformation(params, work, b):
 @njit(**JIT)
 def _matrices(params, rings, b, qb, cos_psi, sin_psi, stiff, damp):
     """K^b = Σ [n P/δ e eᵀ + P/S u uᵀ] and D^b = C_v Σ e eᵀ over the balls in contact."""
-    rm = params[b, P_RM]
-    so = params[b, P_SO]
-    sa0 = params[b, P_SA0] + params[b, P_WO]
-    sr0 = params[b, P_SR0]
-    kbar = params[b, P_KBAR]
-    cv = params[b, P_CV]
+    rm, so, sa0, sr0, kbar, cv = _constants(params, b)
     n = HERTZ_EXPONENT
     e = np.empty(5)
     u = np.empty(5)
@@ -227,13 +224,12 @@ def _matrices(params, rings, b, qb, cos_psi, sin_psi, stiff, damp):
 @njit(**JIT)
 def ball_states(params, rings, b, qb, cos_psi, sin_psi, out):
     """Per ball of bearing b at cage angle ψc: rows (ψ_j rad, S_j m, δ_j m, α_j rad, P_j N)."""
-    rm = params[b, P_RM]
-    sa0 = params[b, P_SA0] + params[b, P_WO]
+    rm, so, sa0, sr0, kbar, _ = _constants(params, b)
     for j in range(int(params[b, P_NB])):
         c = cos_psi * rings[b, 0, j] - sin_psi * rings[b, 1, j]
         s = sin_psi * rings[b, 0, j] + cos_psi * rings[b, 1, j]
-        sr, sa, big_s, delta, pj = _ball(c, s, qb[0], qb[1], qb[2], qb[3], qb[4], rm, sa0,
-                                         params[b, P_SR0], params[b, P_SO], params[b, P_KBAR])
+        sr, sa, big_s, delta, pj = _ball(c, s, qb[0], qb[1], qb[2], qb[3], qb[4], rm, sa0, sr0,
+                                         so, kbar)
         out[j, 0] = math.atan2(s, c)
         out[j, 1] = big_s
         out[j, 2] = delta
