@@ -38,7 +38,7 @@ setup(
         "numba",
         "pyyaml",
         "matplotlib",
-        "mcap",
+        "mcap>=1.6,<2",  # the recorder spills chunk indexes to disk through mcap 1.x internals
         "mcap-ros2-support",  # CDR decoding of recorded logs (spindle_fft)
         "zstandard",
         "lz4",

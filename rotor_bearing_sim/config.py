@@ -127,6 +127,10 @@ GLOBAL_SPECS: tuple[ParamSpec, ...] = (
        "magnitude is rejected", 0.0, 1e9, low_open=True, read_only=False),
     _P("max_cutting_moment", float, 1e3, "N·m", "a cutting_force message with a larger moment "
        "magnitude is rejected", 0.0, 1e9, low_open=True, read_only=False),
+    _P("stiffness_decimation", int, 8, "", "K^cg of every n-th sample on stiffness/samples "
+       "(8: 3.2 kHz at 25.6 kHz, Nyquist far above f_o); 0 = topic off", 0, 1000000),
+    _P("max_duration", float, 0.0, "s", "simulated seconds after which the node exits with "
+       "status 0; 0 = unlimited", 0.0, 1e9),
     _P("bearings.names", list, ["left", "right"], "", "bearing names; each has "
        "bearings.<name>.<field> parameters"),
 )
@@ -220,6 +224,8 @@ class TwinConfig:
     publish_clock: bool = True
     max_cutting_force: float = 1e4
     max_cutting_moment: float = 1e3
+    stiffness_decimation: int = 8
+    max_duration: float = 0.0
 
 
 def _default_bearings() -> tuple[BearingConfig, ...]:
@@ -253,7 +259,7 @@ class SpindleConfig:
 
 _SECTIONS = {"rotor": "rotor", "model": "model", "simulation": "simulation"}
 _TWIN = ("real_time_factor", "publish_rate", "publish_clock", "max_cutting_force",
-         "max_cutting_moment")
+         "max_cutting_moment", "stiffness_decimation", "max_duration")
 
 
 def global_spec(name: str) -> ParamSpec | None:

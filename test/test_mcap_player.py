@@ -6,6 +6,7 @@ import os
 import signal
 import subprocess
 
+from rclpy.qos import DurabilityPolicy, QoSProfile
 from rclpy.serialization import serialize_message
 from rosbags.interfaces import (Qos as RosbagsQos, QosDurability, QosHistory, QosLiveliness,
                                 QosReliability, QosTime)
@@ -18,9 +19,10 @@ from std_msgs.msg import Float64MultiArray, String
 from rotor_bearing_sim.recording.ros2_mcap import INFINITE_NS, Qos
 from rotor_bearing_sim.recording.reader import RecordingReader
 from rotor_bearing_sim.recording.writer import Recording
-from test_mcap_recorder import (BIN, LATCHED, WAIT_S, float_array, nodes,  # noqa: F401
+from test_mcap_recorder import (BIN, WAIT_S, float_array, nodes,  # noqa: F401
                                 pose, probe, same_cdr, stop_node, wait_until)
 
+LATCHED_HISTORY = QoSProfile(depth=10, durability=DurabilityPolicy.TRANSIENT_LOCAL)
 T0 = 1_700_000_000 * 10**9  # log time of the first message, ns
 STEP = 20_000_000  # ns between messages
 N = 30
@@ -55,7 +57,7 @@ def make_recording(path) -> dict[str, list[tuple[int, bytes]]]:
 def subscribe_all(probe):
     probe.subscribe(Float64MultiArray, "/a")
     probe.subscribe(PoseStamped, "/p")
-    probe.subscribe(String, "/cfg", LATCHED)
+    probe.subscribe(String, "/cfg", LATCHED_HISTORY)
 
 
 def received(probe, topic) -> list[bytes]:

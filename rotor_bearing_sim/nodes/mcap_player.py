@@ -29,7 +29,7 @@ from ..recording.ros_interop import (StoppableNode, message_type, publisher_qos,
 NODE_NAME = "mcap_player"
 ALL_TOPICS = "*"
 CLOCK_TOPIC = "/clock"
-#: publisher history of volatile topics (transient-local ones keep their last message only)
+#: publisher history of volatile topics (transient-local ones keep the last 10)
 QUEUE_DEPTH = 100
 #: longest wait for subscribers to acknowledge the last messages before exiting, s
 ACK_TIMEOUT_S = 2.0

@@ -63,15 +63,18 @@ class McapRecorder(StoppableNode):
     def __init__(self):
         super().__init__(NODE_NAME)
         p = self._read_parameters()
+        topics = p["topics"]
+        self._all = topics == [ALL_TOPICS]
+        try:
+            self._wanted = set() if self._all else {self.resolve_topic_name(t) for t in topics}
+        except Exception as e:  # rclpy's InvalidTopicNameException and kin
+            raise _bad("topics", topics, f"valid topic names ({e})") from None
         try:
             self._recording = Recording(p["output"] or default_output(), p["compression"],
                                         p["chunk_size"], p["max_file_size"],
                                         int(p["max_duration"] * 1e9))
         except OSError as e:
             raise _bad("output", p["output"], f"a new file or an empty directory ({e})") from None
-        topics = p["topics"]
-        self._all = list(topics) == [ALL_TOPICS]
-        self._wanted = set() if self._all else {self.resolve_topic_name(t) for t in topics}
         self._recorded = {}
         self._skipped: set[str] = set()
         self._paused = False

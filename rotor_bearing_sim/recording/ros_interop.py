@@ -81,10 +81,11 @@ def subscription_qos(offered: Sequence[Qos], depth: int) -> QoSProfile:
         durability=DurabilityPolicy.TRANSIENT_LOCAL if latched else DurabilityPolicy.VOLATILE)
 
 
-def publisher_qos(offered: Sequence[Qos], depth: int, latched_depth: int = 1) -> QoSProfile:
+def publisher_qos(offered: Sequence[Qos], depth: int, latched_depth: int = 10) -> QoSProfile:
     """rosbag2 ``adapt_offer_to_recorded_offers``: the recorded offer when all publishers
     agreed on the compatibility policies, else the default (reliable, volatile). History is
-    keep-last ``depth`` (``latched_depth`` for transient-local topics)."""
+    keep-last ``depth``; for transient-local topics ``latched_depth`` (rosbag2's default
+    history: a late subscriber gets the last few states, not the whole replay)."""
     if not offered or any(
             (q.reliability, q.durability, q.deadline_ns, q.liveliness,
              q.liveliness_lease_duration_ns)

@@ -1,0 +1,238 @@
+"""``spindle_simulate``: the twin's dynamics without ROS (the nonlinear 5-DOF rotor of
+:mod:`rotor_bearing_sim.model.dynamics`, Eqs 17–18, 52–59, 67), written to an npz file.
+
+    spindle_simulate [--config FILE] [-p NAME:=VALUE ...] --duration S [--sample-rate HZ]
+                     [--output run.npz] [--matrices-every N] [--json]
+
+npz keys: ``t`` (N, s), ``q``, ``qd``, ``qdd`` (N×5: x, y, z, θx, θy in m, rad and their rates),
+``bearing_loads`` (N×nb×5: total load on each outer ring including preload, N and N·m),
+``bearing_names`` (nb), ``config_yaml`` (the effective configuration as a ROS 2 parameters file);
+with ``--matrices-every N`` also ``stiffness``, ``damping`` (M×5×5 K^cg, D^cg, SI) and
+``matrix_t`` (M, s) at every N-th sample. The run starts at t = 0 in the configured initial state
+and advances in batches of 0.1 s simulated into arrays allocated once.
+"""
+from __future__ import annotations
+
+import argparse
+import os
+import sys
+import time
+from typing import Sequence
+
+import numpy as np
+
+from ..config import ConfigError, SpindleConfig, to_yaml
+from ..model import EquilibriumError
+from ..model.dynamics import DivergenceError, Simulator
+from .common import UsageError, config_from_args, finite_float, parser, print_json, run
+
+PROG = "spindle_simulate"
+BATCH_S = 0.1  # simulated seconds per Simulator.run call
+PROGRESS_S = 0.5  # wall seconds between progress updates on a terminal
+EXIT_DIVERGED = 1
+#: the output arrays may take at most this fraction of the physical memory
+MEMORY_FRACTION = 0.5
+
+
+def positive_float(text: str) -> float:
+    """argparse type: a finite number > 0."""
+    value = finite_float(text)
+    if value <= 0.0:
+        raise argparse.ArgumentTypeError(f"{value:g}: must be positive")
+    return value
+
+
+def build_parser() -> argparse.ArgumentParser:
+    p = parser(PROG, "Simulate the spindle's nonlinear dynamics without ROS and write the "
+                     "time series (t, q, qd, qdd, bearing loads, optionally K^cg and D^cg) to "
+                     "an npz file.")
+    p.add_argument("--duration", type=positive_float, required=True, metavar="S",
+                   help="simulated time, s")
+    p.add_argument("--sample-rate", type=positive_float, metavar="HZ",
+                   help="output sample rate, Hz (default: simulation.sample_rate); the RK4 "
+                        "step is 1/(rate · simulation.steps_per_sample)")
+    p.add_argument("--output", default="run.npz", metavar="FILE.npz",
+                   help="output file (default: run.npz)")
+    p.add_argument("--matrices-every", type=int, default=0, metavar="N",
+                   help="also record K^cg and D^cg at every N-th sample (default 0: none)")
+    p.add_argument("--json", action="store_true", help="print the summary as JSON")
+    return p
+
+
+def _configure(args) -> SpindleConfig:
+    cfg = config_from_args(args)
+    if args.sample_rate is not None:
+        try:
+            cfg = cfg.with_parameters(**{"simulation.sample_rate": args.sample_rate})
+        except ConfigError as e:
+            raise UsageError(f"--sample-rate {args.sample_rate:g}: {e}") from None
+    return cfg
+
+
+def _check_args(args, cfg: SpindleConfig) -> int:
+    """The number of samples; UsageError for a bad argument."""
+    if args.matrices_every < 0:
+        raise UsageError(f"--matrices-every {args.matrices_every}: must be 0 (none) or positive")
+    rate = cfg.simulation.sample_rate
+    n = int(round(args.duration * rate))
+    if n < 1:
+        raise UsageError(f"--duration {args.duration:g}: shorter than one sample at {rate:g} Hz")
+    per_sample = 8 * (16 + 5 * len(cfg.bearings))  # t, q, qd, qdd, loads (float64)
+    if args.matrices_every:
+        per_sample += 8 * 51 / args.matrices_every  # K^cg, D^cg, matrix_t
+    limit = MEMORY_FRACTION * os.sysconf("SC_PHYS_PAGES") * os.sysconf("SC_PAGE_SIZE")
+    if n * per_sample > limit:
+        raise UsageError(f"--duration {args.duration:g}: {n} samples need "
+                         f"{n * per_sample / 1e9:.3g} GB of output arrays, more than "
+                         f"{limit / 1e9:.3g} GB (half the memory); shorten the run or lower "
+                         "--sample-rate")
+    folder = os.path.dirname(os.path.abspath(args.output))
+    if not os.path.isdir(folder):
+        raise UsageError(f"--output {args.output}: directory {folder} does not exist")
+    if not os.access(folder, os.W_OK):
+        raise UsageError(f"--output {args.output}: directory {folder} is not writable")
+    return n
+
+
+class Progress:
+    """``t / T s simulated`` on stderr, updated in place, only on a terminal and only once a
+    run has taken PROGRESS_S of wall time."""
+
+    def __init__(self, total_s: float):
+        self.total = total_s
+        self.enabled = sys.stderr.isatty()
+        self.start = self.last = time.perf_counter()
+        self.shown = False
+
+    def update(self, done_s: float) -> None:
+        now = time.perf_counter()
+        if not self.enabled or now - self.last < PROGRESS_S:
+            return
+        self.last = now
+        self.shown = True
+        sys.stderr.write(f"\r{PROG}: {done_s:.3f} / {self.total:.3f} s simulated "
+                         f"({100.0 * done_s / self.total:3.0f} %), "
+                         f"{done_s / (now - self.start):.1f}× real time")
+        sys.stderr.flush()
+
+    def close(self) -> None:
+        if self.shown:
+            sys.stderr.write("\n")
+            sys.stderr.flush()
+
+
+def simulate(cfg: SpindleConfig, n: int, matrices_every: int = 0
+             ) -> tuple[dict, float, float]:
+    """Run ``n`` samples from t = 0; returns (npz arrays, wall time of the run, wall time of the
+    set-up: static equilibrium and the integrator's JIT compilation or cache load; both s).
+    Raises DivergenceError."""
+    start = time.perf_counter()
+    sim = Simulator(cfg)
+    sim.run(0, matrices_every)  # compiles or loads the integrator; advances nothing
+    setup = time.perf_counter() - start
+    nb = len(sim.rotor.bearings)
+    out = {"t": np.empty(n), "q": np.empty((n, 5)), "qd": np.empty((n, 5)),
+           "qdd": np.empty((n, 5)), "bearing_loads": np.empty((n, nb, 5))}
+    if matrices_every:
+        m = len(range(0, n, matrices_every))
+        out.update(stiffness=np.empty((m, 5, 5)), damping=np.empty((m, 5, 5)),
+                   matrix_t=np.empty(m))
+    batch = max(1, int(round(BATCH_S * sim.sample_rate)))
+    progress = Progress(n / sim.sample_rate)
+    start = time.perf_counter()
+    done = rows = 0
+    try:
+        while done < n:
+            s = sim.run(min(batch, n - done), matrices_every)
+            k = len(s.t)
+            for key in ("t", "q", "qd", "qdd", "bearing_loads"):
+                out[key][done:done + k] = getattr(s, key)
+            if matrices_every:
+                j = len(s.matrix_rows)
+                out["stiffness"][rows:rows + j] = s.stiffness
+                out["damping"][rows:rows + j] = s.damping
+                out["matrix_t"][rows:rows + j] = s.t[s.matrix_rows]
+                rows += j
+            done += k
+            progress.update(done / sim.sample_rate)
+    finally:
+        progress.close()
+    wall = time.perf_counter() - start
+    out["bearing_names"] = np.array(sim.rotor.bearing_names)
+    out["config_yaml"] = np.array(to_yaml(cfg))
+    return out, wall, setup
+
+
+def write_npz(path: str, arrays: dict) -> None:
+    """np.savez to exactly ``path`` (no '.npz' appended), replaced atomically."""
+    tmp = f"{path}.partial"
+    try:
+        with open(tmp, "wb") as f:
+            np.savez(f, **arrays)
+        os.replace(tmp, path)
+    except OSError as e:
+        raise UsageError(f"--output {path}: {e.strerror}") from None
+    finally:
+        if os.path.exists(tmp):
+            os.remove(tmp)
+
+
+def summary(args, cfg: SpindleConfig, arrays: dict, wall: float, setup: float) -> dict:
+    sim = cfg.simulation
+    n = len(arrays["t"])
+    duration = n / sim.sample_rate
+    return {
+        "output": os.path.abspath(args.output),
+        "duration_s": duration,
+        "samples": n,
+        "sample_rate_hz": sim.sample_rate,
+        "step_s": sim.step,
+        "steps": n * sim.steps_per_sample,
+        "wall_time_s": wall,
+        "real_time_factor": duration / wall if wall > 0.0 else float("inf"),
+        "setup_time_s": setup,
+        "matrix_samples": len(arrays["matrix_t"]) if "matrix_t" in arrays else 0,
+        "model": {"contact_model": cfg.model.contact_model,
+                  "cage_rotation": cfg.model.cage_rotation, "coupling": cfg.model.coupling},
+        "keys": sorted(arrays),
+    }
+
+
+def render(result: dict) -> str:
+    model = result["model"]
+    return "\n".join([
+        f"wrote {result['output']}: {result['samples']} samples at "
+        f"{result['sample_rate_hz']:g} Hz, {result['duration_s']:g} s simulated "
+        f"(RK4 step {1e6 * result['step_s']:.4g} µs, {model['contact_model']} contact, "
+        f"cage rotation {'on' if model['cage_rotation'] else 'off'}, "
+        f"{model['coupling']} coupling)",
+        f"wall time {result['wall_time_s']:.3f} s: {result['real_time_factor']:.1f}× real time "
+        f"(set-up and JIT {result['setup_time_s']:.2f} s before)",
+        "keys: " + ", ".join(result["keys"]),
+    ])
+
+
+def _main(argv) -> int:
+    args = build_parser().parse_args(argv)
+    cfg = _configure(args)
+    n = _check_args(args, cfg)
+    try:
+        arrays, wall, setup = simulate(cfg, n, args.matrices_every)
+    except DivergenceError as e:
+        print(f"{PROG}: error: {e}", file=sys.stderr)
+        return EXIT_DIVERGED
+    write_npz(args.output, arrays)
+    result = summary(args, cfg, arrays, wall, setup)
+    if args.json:
+        print_json(result)
+    else:
+        print(render(result))
+    return 0
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    return run(PROG, lambda: _main(argv), errors=(EquilibriumError,))
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

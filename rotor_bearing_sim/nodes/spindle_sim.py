@@ -1,0 +1,458 @@
+"""``spindle_sim``: the real-time spindle twin on ROS 2 topics (issue 4).
+
+A wall timer (steady clock) at the publish period steps the compiled integrator
+(:class:`~rotor_bearing_sim.model.dynamics.Simulator`, Eqs 17–18, 30–31, 52): each tick advances
+``real_time_factor`` × the wall time since the previous tick (the fraction of a sample carried
+on) in batches, then publishes every sample since the previous message. When the machine cannot
+keep up, a tick stops integrating at its compute budget and simulation time falls behind
+(diagnostics WARN with the achieved factor), never leaving a gap in the samples.
+``real_time_factor`` 0 runs as many samples as fit in the budget.
+
+    spindle_sim --ros-args --params-file config/grinding_spindle.yaml -p speed_rpm:=3000.0
+
+Topics (relative names, so namespaces and remapping work), all stamped with simulation time:
+``mass_center/pose``, ``mass_center/acceleration``, ``bearing_loads``, ``stiffness/samples``
+(Float64MultiArray sample arrays, see :mod:`.arrays`), ``stiffness``, ``damping`` (K^cg, D^cg at
+the latest sample), ``mass_center/pose_stamped``, ``/clock``, ``/diagnostics`` (1 Hz),
+``spindle_config`` (transient-local YAML of the effective configuration). Input
+``cutting_force`` (geometry_msgs/Wrench at the cutting nose, spindle frame; torque.z is about the
+spin axis, not a degree of freedom, and is ignored). Services ``~/reset`` (Trigger: static
+equilibrium at rest, cutting wrench cleared) and ``~/pause`` (SetBool).
+"""
+from __future__ import annotations
+
+import math
+import re
+import sys
+import time
+
+import numpy as np
+import yaml
+from builtin_interfaces.msg import Time
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+from geometry_msgs.msg import PoseStamped, Wrench
+from rcl_interfaces.msg import (FloatingPointRange, IntegerRange, ParameterDescriptor,
+                                SetParametersResult)
+from rclpy.clock import Clock, ClockType
+from rclpy.duration import Duration
+from rclpy.impl.implementation_singleton import rclpy_implementation as _rclpy
+from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
+from rosgraph_msgs.msg import Clock as ClockMsg
+from std_msgs.msg import Float64MultiArray, String
+from std_srvs.srv import SetBool, Trigger
+
+from ..config import (BEARING_SPECS, DOF_NAMES, GLOBAL_SPECS, LOAD_NAMES, NODE_NAME,
+                      ROS_BUILTIN_PARAMETERS, ConfigError, ParamSpec, SpindleConfig, flatten,
+                      global_spec, parse_parameters, specs_for, to_yaml, validate_parameter)
+from ..model import EquilibriumError
+from ..model.dynamics import DivergenceError, Simulator
+from ..recording.ros_interop import EXIT_USAGE, StoppableNode, run, usage
+from .arrays import matrix_array, sample_array
+
+#: samples per Simulator.run call (≈ 1 ms at the default); the budget is checked between calls
+BATCH_SAMPLES = 1024
+#: share of the publish period a tick may spend integrating (the rest: publishing, inputs)
+COMPUTE_BUDGET = 0.8
+#: samples a tick computes at most, in publish periods of real time (bounds message size)
+MAX_FACTOR = 1000.0
+#: achieved / requested real-time factor below which diagnostics say WARN
+WARN_FRACTION = 0.95
+DIAGNOSTICS_PERIOD_S = 1.0
+#: history of the array topics (messages kept for a slow reliable subscriber: 1 s at 100 Hz)
+ARRAY_DEPTH = 100
+#: longest wait at exit for subscribers to acknowledge the last messages, s
+ACK_TIMEOUT_S = 1.0
+FRAME_ID = "spindle"  # the fixed spindle frame X_s Y_s Z_s
+
+MATRIX_LABELS = ",".join(DOF_NAMES)
+POSE_COLUMNS = "t," + MATRIX_LABELS
+ACCELERATION_COLUMNS = "t," + ",".join("dd" + n for n in DOF_NAMES)
+STIFFNESS_COLUMNS = "t," + ",".join(f"k{i}{j}" for i in range(1, 6) for j in range(1, 6))
+
+LATCHED = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
+                     durability=DurabilityPolicy.TRANSIENT_LOCAL)
+ARRAYS = QoSProfile(depth=ARRAY_DEPTH, reliability=ReliabilityPolicy.RELIABLE)
+
+
+def bearing_load_columns(names) -> str:
+    return "t," + ",".join(f"{b}.{f}" for b in names for f in LOAD_NAMES)
+
+
+def _stamp(t: float) -> Time:
+    ns = int(round(t * 1e9))
+    return Time(sec=ns // 1_000_000_000, nanosec=ns % 1_000_000_000)
+
+
+def _plain(value):
+    """A parameter value as the schema takes it (arrays as lists)."""
+    return value if isinstance(value, (bool, int, float, str)) or value is None else list(value)
+
+
+def _descriptor(spec: ParamSpec) -> ParameterDescriptor:
+    """Description with unit, the allowed values, the range and read-only flag of a schema entry.
+    Typing is dynamic (an integer literal is a valid number); the schema checks every value."""
+    unit = f" [{spec.unit}]" if spec.unit else ""
+    d = ParameterDescriptor(description=spec.description + unit, read_only=spec.read_only,
+                            additional_constraints=spec.allowed(), dynamic_typing=True)
+    if spec.low is not None and spec.high is not None:
+        if spec.kind is float:
+            d.floating_point_range = [FloatingPointRange(from_value=float(spec.low),
+                                                         to_value=float(spec.high), step=0.0)]
+        elif spec.kind is int:
+            d.integer_range = [IntegerRange(from_value=int(spec.low), to_value=int(spec.high),
+                                            step=1)]
+    return d
+
+
+class SpindleSimNode(StoppableNode):
+    """The twin. ``node_options`` go to :class:`rclpy.node.Node` (e.g. ``context``,
+    ``parameter_overrides`` for in-process use)."""
+
+    def __init__(self, **node_options):
+        super().__init__(NODE_NAME, **node_options)
+        self.config = self._declare_parameters()
+        try:
+            self._sim = Simulator(self.config)
+        except EquilibriumError as e:
+            raise ConfigError(f"no static equilibrium for this configuration: {e}") from None
+        self._sim.run(0)  # load the compiled integrator now, not in the first tick
+        self._sim.matrices()
+        twin = self.config.twin
+        self._end_index = round(twin.max_duration * self._sim.sample_rate)  # 0: no end
+        self._load_columns = bearing_load_columns(b.name for b in self.config.bearings)
+
+        self._pub = {name: self.create_publisher(Float64MultiArray, name, ARRAYS)
+                     for name in ("mass_center/pose", "mass_center/acceleration",
+                                  "bearing_loads", "stiffness", "damping")}
+        if twin.stiffness_decimation > 0:
+            self._pub["stiffness/samples"] = self.create_publisher(
+                Float64MultiArray, "stiffness/samples", ARRAYS)
+        self._pose_pub = self.create_publisher(PoseStamped, "mass_center/pose_stamped", 10)
+        self._clock_pub = (self.create_publisher(ClockMsg, "/clock", 10)
+                           if twin.publish_clock else None)
+        self._diag_pub = self.create_publisher(DiagnosticArray, "/diagnostics", 10)
+        self._config_pub = self.create_publisher(String, "spindle_config", LATCHED)
+        self.create_subscription(Wrench, "cutting_force", self._on_wrench, 10)
+        self.create_service(Trigger, "~/reset", self._on_reset)
+        self.create_service(SetBool, "~/pause", self._on_pause)
+
+        # stepping
+        self._last_wall: float | None = None  # wall time of the previous tick (monotonic s)
+        self._carry = 0.0  # fraction of a sample due but not yet run
+        self._paused = False
+        self._error = ""  # divergence reason: stepping stopped until ~/reset
+        # counters (since start) and the diagnostics interval
+        self._overruns = 0
+        self._rejected = 0
+        self._last_rejection = ""
+        self._published = 0
+        self._interval = dict(wall=0.0, sim=0.0, cpu=0.0, steps=0, rejected=0)
+
+        steady = Clock(clock_type=ClockType.STEADY_TIME)  # whatever use_sim_time says
+        self._tick = self.create_timer(1.0 / twin.publish_rate, self._on_tick, clock=steady)
+        self._diag = self.create_timer(DIAGNOSTICS_PERIOD_S, self._on_diagnostics, clock=steady)
+        self._pending: SpindleConfig | None = None
+        self.add_on_set_parameters_callback(self._on_set_parameters)
+        self.add_post_set_parameters_callback(self._on_parameters_set)
+        self._publish_config()
+        self.get_logger().info(
+            f"twin of {len(self.config.bearings)} bearings at {self.config.speed_rpm:g} rpm: "
+            f"{self._sim.sample_rate:g} samples/s, messages at {twin.publish_rate:g} Hz, "
+            f"real_time_factor {twin.real_time_factor:g}"
+            + (f", for {twin.max_duration:g} s" if self._end_index else ""))
+
+    # --- parameters -------------------------------------------------------------------------
+    def _declare_parameters(self) -> SpindleConfig:
+        """Declare the schema (``bearings.names`` first: it names the bearing parameters) and
+        return the validated configuration; ConfigError names a bad value."""
+        # rclpy keeps the -p / --params-file values of this node here; checking them before
+        # declaring gives the schema's message rather than a descriptor's
+        overrides = {n: _plain(p.value) for n, p in
+                     getattr(self, "_parameter_overrides", {}).items()}
+        names_spec = global_spec("bearings.names")
+        names = validate_parameter(names_spec.name,
+                                   overrides.get(names_spec.name, names_spec.default), ())
+        specs = [names_spec] + [s for s in specs_for(names) if s.name != names_spec.name]
+        flat = {}
+        for spec in specs:
+            if spec.name in overrides:
+                validate_parameter(spec.name, overrides[spec.name], names)
+            value = self.declare_parameter(spec.name, spec.default, _descriptor(spec)).value
+            if value is not None:
+                flat[spec.name] = _plain(value)
+        self._spec_names = {s.name for s in specs}
+        for name in sorted(set(overrides) - self._spec_names):
+            if name not in ROS_BUILTIN_PARAMETERS and not name.startswith("qos_overrides."):
+                self.get_logger().warning(f"ignoring unknown parameter '{name}'")
+        return parse_parameters(flat)
+
+    def _on_set_parameters(self, params) -> SetParametersResult:
+        """Validate a runtime change with the schema (read-only and range checks come first
+        from the descriptors); the reason names the parameter."""
+        changes = {p.name: _plain(p.value) for p in params if p.name in self._spec_names}
+        if changes:
+            try:
+                self._pending = self.config.with_parameters(**changes)
+            except ConfigError as e:
+                return SetParametersResult(successful=False, reason=str(e))
+        return SetParametersResult(successful=True)
+
+    def _on_parameters_set(self, params) -> None:
+        if self._pending is None:
+            return
+        self.config, self._pending = self._pending, None
+        self._sim.speed_rpm = self.config.speed_rpm
+        self._publish_config()
+        self.get_logger().info("set " + ", ".join(f"{p.name} = {p.value!r}" for p in params))
+
+    def _publish_config(self) -> None:
+        self._config_pub.publish(String(data=to_yaml(self.config)))
+
+    # --- inputs -----------------------------------------------------------------------------
+    def _on_wrench(self, msg: Wrench) -> None:
+        f, m = msg.force, msg.torque
+        values = (f.x, f.y, f.z, m.x, m.y, m.z)
+        twin = self.config.twin
+        force, moment = math.hypot(f.x, f.y, f.z), math.hypot(m.x, m.y, m.z)
+        if not all(math.isfinite(v) for v in values):
+            reason = f"not finite: {values}"
+        elif force > twin.max_cutting_force:
+            reason = (f"force magnitude {force:.6g} N exceeds max_cutting_force = "
+                      f"{twin.max_cutting_force:g} N")
+        elif moment > twin.max_cutting_moment:
+            reason = (f"moment magnitude {moment:.6g} N·m exceeds max_cutting_moment = "
+                      f"{twin.max_cutting_moment:g} N·m")
+        else:
+            self._sim.wrench = values[:5]  # torque.z: about the spin axis, not a DOF
+            return
+        self._rejected += 1
+        self._last_rejection = reason
+        self.get_logger().warning(f"cutting_force rejected ({reason}); keeping the last valid "
+                                  "wrench", throttle_duration_sec=1.0)
+
+    def _on_reset(self, _request, response):
+        cleared = self._error
+        self._sim.reset()
+        self._sim.wrench = np.zeros(5)
+        self._error = ""
+        response.success = True
+        response.message = (f"static equilibrium at rest, cutting wrench cleared, at t = "
+                            f"{self._sim.time:.6f} s" + (f" (was: {cleared})" if cleared else ""))
+        self.get_logger().info(f"reset: {response.message}")
+        return response
+
+    def _on_pause(self, request, response):
+        self._paused = bool(request.data)
+        response.success = True
+        response.message = f"{'paused' if self._paused else 'running'} at t = {self._sim.time:.6f} s"
+        return response
+
+    # --- stepping ---------------------------------------------------------------------------
+    def _on_tick(self) -> None:
+        now = time.monotonic()
+        last, self._last_wall = self._last_wall, now
+        if last is None or self._paused or self._error or self.finished:
+            return
+        twin, sim = self.config.twin, self._sim
+        period = 1.0 / twin.publish_rate
+        if twin.real_time_factor > 0.0:
+            due = twin.real_time_factor * (now - last) * sim.sample_rate + self._carry
+            n = int(due)
+            self._carry = due - n
+        else:
+            n = max(1, int(MAX_FACTOR * period * sim.sample_rate))
+        if self._end_index:
+            n = min(n, self._end_index - sim.sample_index)
+        self._interval["wall"] += now - last
+        if n > 0:
+            self._step(n, now + COMPUTE_BUDGET * period)
+        if self._end_index and sim.sample_index >= self._end_index:
+            self.get_logger().info(f"max_duration {twin.max_duration:g} s reached")
+            self.finished = True
+
+    def _step(self, n: int, deadline: float) -> None:
+        """Run up to ``n`` samples (stopping at ``deadline``) and publish them."""
+        sim, every = self._sim, self.config.twin.stiffness_decimation
+        pieces, matrices = [], None
+        start = time.perf_counter()
+        try:
+            while n > 1 and time.monotonic() < deadline:
+                batch = min(BATCH_SAMPLES, n - 1)
+                pieces.append(sim.run(batch, every))
+                n -= batch
+            kd = sim.matrices()  # K^cg, D^cg at the state of the sample run next: the latest
+            pieces.append(sim.run(1, every))
+            n -= 1
+            matrices = kd
+        except DivergenceError as e:
+            self._error = str(e)
+            self.get_logger().error(f"{e}; stepping stopped until ~/reset")
+        done = sum(p.t.size for p in pieces)
+        self._interval["cpu"] += time.perf_counter() - start
+        self._interval["steps"] += done * sim.steps_per_sample
+        self._interval["sim"] += done / sim.sample_rate
+        if n > 0 and not self._error:
+            self._overruns += 1  # simulation time falls behind: the rest is not owed
+            self._carry = 0.0
+        if pieces:
+            self._publish(pieces, matrices)
+
+    def _publish(self, pieces, matrices) -> None:
+        """Every sample of ``pieces`` on the array topics, the latest on the others."""
+        def cat(name):
+            return np.concatenate([getattr(p, name) for p in pieces])
+
+        t = cat("t")
+        q = cat("q")
+        rows = t.size
+        pub = self._pub
+        pub["mass_center/pose"].publish(sample_array(POSE_COLUMNS, np.column_stack((t, q))))
+        pub["mass_center/acceleration"].publish(
+            sample_array(ACCELERATION_COLUMNS, np.column_stack((t, cat("qdd")))))
+        pub["bearing_loads"].publish(sample_array(
+            self._load_columns, np.column_stack((t, cat("bearing_loads").reshape(rows, -1)))))
+        if "stiffness/samples" in pub:
+            tk = np.concatenate([p.t[p.matrix_rows] for p in pieces])
+            if tk.size:
+                k = cat("stiffness").reshape(tk.size, 25)
+                pub["stiffness/samples"].publish(
+                    sample_array(STIFFNESS_COLUMNS, np.column_stack((tk, k))))
+        if matrices is not None:
+            pub["stiffness"].publish(matrix_array(MATRIX_LABELS, matrices[0]))
+            pub["damping"].publish(matrix_array(MATRIX_LABELS, matrices[1]))
+        stamp = _stamp(float(t[-1]))
+        self._pose_pub.publish(self._pose(stamp, q[-1]))
+        if self._clock_pub is not None:
+            self._clock_pub.publish(ClockMsg(clock=stamp))
+        self._published += rows
+
+    @staticmethod
+    def _pose(stamp: Time, q: np.ndarray) -> PoseStamped:
+        """Mass-centre displacement; orientation = rotation vector (θx, θy, 0) as a
+        quaternion."""
+        msg = PoseStamped()
+        msg.header.stamp = stamp
+        msg.header.frame_id = FRAME_ID
+        p, o = msg.pose.position, msg.pose.orientation
+        p.x, p.y, p.z = float(q[0]), float(q[1]), float(q[2])
+        angle = math.hypot(q[3], q[4])
+        s = 0.5 if angle < 1e-12 else math.sin(0.5 * angle) / angle
+        o.x, o.y, o.z, o.w = s * float(q[3]), s * float(q[4]), 0.0, math.cos(0.5 * angle)
+        return msg
+
+    # --- diagnostics ------------------------------------------------------------------------
+    def _on_diagnostics(self) -> None:
+        iv, self._interval = self._interval, dict(wall=0.0, sim=0.0, cpu=0.0, steps=0,
+                                                  rejected=self._rejected)
+        requested = self.config.twin.real_time_factor
+        achieved = iv["sim"] / iv["wall"] if iv["wall"] > 0 else 0.0
+        step_us = 1e6 * iv["cpu"] / iv["steps"] if iv["steps"] else 0.0
+        rejected = self._rejected - iv["rejected"]
+        level, message = DiagnosticStatus.OK, f"running at {achieved:.3g}× real time"
+        if self._error:
+            level, message = DiagnosticStatus.ERROR, f"{self._error}; call ~/reset"
+        elif self._paused:
+            message = f"paused at t = {self._sim.time:.3f} s"
+        elif self.finished:
+            message = f"finished at t = {self._sim.time:.3f} s"
+        elif requested > 0 and achieved < WARN_FRACTION * requested:
+            level = DiagnosticStatus.WARN
+            message = (f"falling behind: {achieved:.3g}× real time of {requested:g}× requested "
+                       f"({self._overruns} overruns)")
+        elif rejected:
+            level = DiagnosticStatus.WARN
+            message = f"rejected {rejected} cutting_force messages: {self._last_rejection}"
+        elif requested == 0.0:
+            message += " (as fast as possible)"
+        values = {
+            "real_time_factor": f"{requested:g}",
+            "achieved_real_time_factor": f"{achieved:.4g}",
+            "step_cost_us": f"{step_us:.3f}",
+            "overruns": str(self._overruns),
+            "rejected_inputs": str(self._rejected),
+            "sim_time_s": f"{self._sim.time:.6f}",
+            "samples_published": str(self._published),
+            "speed_rpm": f"{self._sim.speed_rpm:g}",
+            "paused": str(self._paused).lower(),
+        }
+        status = DiagnosticStatus(level=level, name=f"{self.get_name()}: twin", message=message,
+                                  hardware_id=self.get_fully_qualified_name(),
+                                  values=[KeyValue(key=k, value=v) for k, v in values.items()])
+        msg = DiagnosticArray(status=[status])
+        msg.header.stamp = _stamp(self._sim.time)
+        self._diag_pub.publish(msg)
+
+    # --- end --------------------------------------------------------------------------------
+    def stop(self) -> None:
+        self._tick.cancel()
+        self._diag.cancel()
+
+    def close(self) -> None:
+        """Give reliable subscribers (a recorder) time to acknowledge the last messages."""
+        deadline = time.monotonic() + ACK_TIMEOUT_S
+        for pub in (*self._pub.values(), self._pose_pub, self._config_pub):
+            pub.wait_for_all_acked(Duration(nanoseconds=max(0, int(
+                (deadline - time.monotonic()) * 1e9))))
+        self.get_logger().info(f"published {self._published} samples up to t = "
+                               f"{self._sim.time:.6f} s")
+
+
+# --- command line ---------------------------------------------------------------------------
+def _ros_params_files(argv) -> list[str]:
+    """The ``--params-file`` arguments inside ``--ros-args`` sections."""
+    files, inside, it = [], False, iter(argv)
+    for arg in it:
+        if arg == "--ros-args":
+            inside = True
+        elif arg == "--":
+            inside = False
+        elif inside and arg == "--params-file":
+            files.append(next(it, ""))
+    return files
+
+
+def _check_params_file(path: str) -> None:
+    """What rcl would reject with a multi-line error, as one ConfigError line: an unreadable
+    file, invalid YAML, or a list mixing integer and float literals (ROS 2 needs one type)."""
+    try:
+        with open(path, encoding="utf-8") as f:
+            doc = yaml.safe_load(f)
+    except OSError as e:
+        raise ConfigError(f"cannot read parameters file '{path}': {e.strerror}") from None
+    except yaml.YAMLError as e:
+        raise ConfigError(f"parameters file '{path}' is not valid YAML: "
+                          + " ".join(str(e).split())) from None
+    sections = doc.values() if isinstance(doc, dict) else ()
+    for section in sections:
+        params = section.get("ros__parameters") if isinstance(section, dict) else None
+        for name, value in flatten(params).items() if isinstance(params, dict) else ():
+            if isinstance(value, list) and {int, float} <= {type(v) for v in value}:
+                raise ConfigError(f"parameter '{name}' = {value!r} in '{path}': write every "
+                                  "number with a decimal point (a ROS 2 list has one type)")
+
+
+def _help() -> str:
+    params = {s.name: (s.default, s.description + (f" [{s.unit}]" if s.unit else ""))
+              for s in GLOBAL_SPECS}
+    params.update({f"bearings.<name>.{s.name}": (s.default, s.description
+                                                 + (f" [{s.unit}]" if s.unit else ""))
+                   for s in BEARING_SPECS})
+    return usage(NODE_NAME, __doc__, params)
+
+
+def main(args=None) -> int:
+    argv = sys.argv if args is None else args
+    try:
+        for path in _ros_params_files(argv):
+            _check_params_file(path)
+        return run(NODE_NAME, SpindleSimNode, args, _help())
+    except ConfigError as e:
+        print(f"{NODE_NAME}: error: {e}", file=sys.stderr)
+    except _rclpy.RCLError as e:  # rcl rejected the --ros-args
+        reason = re.sub(r", at \S+:\d+", "", str(e)).replace("failed to initialize rcl: ", "")
+        print(f"{NODE_NAME}: error: {reason}", file=sys.stderr)
+    return EXIT_USAGE
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

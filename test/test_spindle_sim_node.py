@@ -1,0 +1,412 @@
+"""spindle_sim (issue 4): the twin in this process (rclpy executor on a thread) and the console
+script in a subprocess, observed by an independent probe node: topics, types and layouts, row
+accounting, the wrench balance, the f_o line moving with the speed, rejected inputs and
+parameters, reset, pause, divergence, and the exit paths."""
+from __future__ import annotations
+
+import math
+import os
+import signal
+import subprocess
+import sys
+import threading
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+os.environ.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
+os.environ.setdefault("ROS_DOMAIN_ID", str(100 + os.getpid() % 100))
+
+import rclpy  # noqa: E402
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus  # noqa: E402
+from geometry_msgs.msg import PoseStamped, Wrench  # noqa: E402
+from rcl_interfaces.srv import SetParameters  # noqa: E402
+from rclpy.executors import SingleThreadedExecutor  # noqa: E402
+from rclpy.node import Node  # noqa: E402
+from rclpy.parameter import Parameter  # noqa: E402
+from rclpy.qos import DurabilityPolicy, QoSProfile  # noqa: E402
+from rosgraph_msgs.msg import Clock  # noqa: E402
+from std_msgs.msg import Float64MultiArray, String  # noqa: E402
+from std_srvs.srv import SetBool, Trigger  # noqa: E402
+
+from rotor_bearing_sim.config import config_from_yaml, load_config  # noqa: E402
+from rotor_bearing_sim.model import Rotor  # noqa: E402
+from rotor_bearing_sim.nodes.arrays import unpack  # noqa: E402
+from rotor_bearing_sim.nodes.spindle_sim import SpindleSimNode  # noqa: E402
+
+BIN = Path(sys.executable).parent
+WAIT_S = 30.0  # upper bound for anything to happen (a hung test fails instead of hanging)
+FS = 25600.0  # default sample rate, samples/s
+ARRAY_TOPICS = ("mass_center/pose", "mass_center/acceleration", "bearing_loads",
+                "stiffness/samples", "stiffness", "damping")
+OTHER_TOPICS = {"mass_center/pose_stamped": PoseStamped, "/clock": Clock,
+                "/diagnostics": DiagnosticArray}
+RELIABLE = QoSProfile(depth=1000)
+LATCHED = QoSProfile(depth=1, durability=DurabilityPolicy.TRANSIENT_LOCAL)
+#: no unbalance (its f_s line would blur the balance and the ball-pass spectrum)
+BALANCED = {"rotor.eccentricity_a": 0.0, "rotor.eccentricity_b": 0.0}
+#: a load zone: 5 balls, light preload, 200 N radial load, so K^cg varies visibly at f_o
+LOAD_ZONE = {**BALANCED, "bearings.left.ball_count": 5, "bearings.right.ball_count": 5,
+             "bearings.left.preload": 70.0, "bearings.right.preload": 70.0,
+             "rotor.static_force": [0.0, -200.0, 0.0, 0.0, 0.0]}
+
+
+def wait_until(predicate, what: str, timeout: float = WAIT_S) -> None:
+    deadline = time.monotonic() + timeout
+    while not predicate():
+        if time.monotonic() > deadline:
+            raise AssertionError(f"timed out waiting for {what}")
+        time.sleep(0.02)
+
+
+class Graph:
+    """A probe node subscribed to every twin topic and, unless ``overrides`` is None, the twin
+    itself in the same context, both spun on one executor thread. ``received[topic]`` holds
+    (monotonic receive time, message)."""
+
+    def __init__(self, overrides: dict | None = None):
+        self.context = rclpy.Context()
+        rclpy.init(context=self.context)
+        self.probe = Node("probe", context=self.context)
+        self.twin = None if overrides is None else SpindleSimNode(
+            context=self.context,
+            parameter_overrides=[Parameter(k, value=v) for k, v in overrides.items()])
+        self.received: dict[str, list] = {}
+        self._lock = threading.Lock()
+        for topic in ARRAY_TOPICS:
+            self._subscribe(Float64MultiArray, topic, RELIABLE)
+        for topic, msg_type in OTHER_TOPICS.items():
+            self._subscribe(msg_type, topic, RELIABLE)
+        self._subscribe(String, "spindle_config", LATCHED)
+        self.wrench = self.probe.create_publisher(Wrench, "cutting_force", 10)
+        self.executor = SingleThreadedExecutor(context=self.context)
+        self.executor.add_node(self.probe)
+        if self.twin is not None:
+            self.executor.add_node(self.twin)
+        self._thread = threading.Thread(target=self._spin, daemon=True)
+        self._thread.start()
+
+    def _subscribe(self, msg_type, topic, qos):
+        self.received[topic] = []
+
+        def on_message(msg):
+            with self._lock:
+                self.received[topic].append((time.monotonic(), msg))
+        self.probe.create_subscription(msg_type, topic, on_message, qos)
+
+    def _spin(self):
+        while self.context.ok():
+            try:
+                self.executor.spin_once(timeout_sec=0.05)
+            except Exception:  # context shut down while waiting
+                return
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        if self.twin is not None:
+            self.twin.destroy_node()
+        self.probe.destroy_node()
+        rclpy.try_shutdown(context=self.context)
+        self._thread.join(timeout=5)
+
+    # --- observations -----------------------------------------------------------------------
+    def messages(self, topic: str) -> list:
+        with self._lock:
+            return [m for _, m in self.received[topic]]
+
+    def timed(self, topic: str) -> list:
+        with self._lock:
+            return list(self.received[topic])
+
+    def count(self, topic: str) -> int:
+        with self._lock:
+            return len(self.received[topic])
+
+    def rows(self, topic: str) -> tuple[tuple[str, ...], np.ndarray]:
+        """Columns and every row received on a sample-array topic, in order."""
+        msgs = self.messages(topic)
+        assert msgs, f"nothing on {topic}"
+        columns = unpack(msgs[0])[1]
+        return columns, np.concatenate([unpack(m)[2] for m in msgs])
+
+    def latest_t(self, topic: str = "mass_center/pose") -> float:
+        msgs = self.messages(topic)
+        return float(unpack(msgs[-1])[2][-1, 0]) if msgs else -1.0
+
+    def wait_for_time(self, t: float, topic: str = "mass_center/pose") -> None:
+        wait_until(lambda: self.latest_t(topic) >= t, f"simulation time {t} s on {topic}")
+
+    def diagnostics(self) -> tuple[DiagnosticStatus, dict[str, str]] | None:
+        msgs = self.messages("/diagnostics")
+        if not msgs:
+            return None
+        status = msgs[-1].status[0]
+        return status, {kv.key: kv.value for kv in status.values}
+
+    # --- actions ----------------------------------------------------------------------------
+    def call(self, srv_type, name: str, request):
+        client = self.probe.create_client(srv_type, name)
+        assert client.wait_for_service(timeout_sec=WAIT_S), name
+        future = client.call_async(request)
+        wait_until(future.done, f"{name} response")
+        self.probe.destroy_client(client)
+        return future.result()
+
+    def set_parameter(self, name: str, value):
+        request = SetParameters.Request(parameters=[Parameter(name, value=value)
+                                                    .to_parameter_msg()])
+        return self.call(SetParameters, "/spindle_sim/set_parameters", request).results[0]
+
+    def publish_wrench(self, fx=0.0, fy=0.0, fz=0.0, mx=0.0, my=0.0, mz=0.0) -> None:
+        msg = Wrench()
+        msg.force.x, msg.force.y, msg.force.z = fx, fy, fz
+        msg.torque.x, msg.torque.y, msg.torque.z = mx, my, mz
+        self.wrench.publish(msg)
+
+
+def start_twin(*params: str) -> subprocess.Popen:
+    args = [str(BIN / "spindle_sim"), "--ros-args"]
+    for p in params:
+        args += ["-p", p]
+    return subprocess.Popen(args, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+
+
+@pytest.fixture
+def procs():
+    started: list[subprocess.Popen] = []
+    yield started
+    for p in started:
+        if p.poll() is None:
+            p.kill()
+            p.wait()
+
+
+# --- in process -------------------------------------------------------------------------------
+def test_topics_types_and_layouts():
+    with Graph({}) as g:
+        wait_until(lambda: all(g.count(t) >= 5 for t in (*ARRAY_TOPICS, *OTHER_TOPICS))
+                   and g.count("spindle_config") >= 1, "every topic")
+        types = dict(g.probe.get_topic_names_and_types())
+        for topic in ARRAY_TOPICS:
+            assert types["/" + topic] == ["std_msgs/msg/Float64MultiArray"]
+        assert types["/mass_center/pose_stamped"] == ["geometry_msgs/msg/PoseStamped"]
+        assert types["/clock"] == ["rosgraph_msgs/msg/Clock"]
+        assert types["/diagnostics"] == ["diagnostic_msgs/msg/DiagnosticArray"]
+        assert types["/spindle_config"] == ["std_msgs/msg/String"]
+        assert types["/cutting_force"] == ["geometry_msgs/msg/Wrench"]
+
+        dofs = "x,y,z,theta_x,theta_y"
+        loads = ",".join(f"{b}.{f}" for b in ("left", "right")
+                         for f in ("fx", "fy", "fz", "mx", "my"))
+        expected = {"mass_center/pose": ("t," + dofs, 1),
+                    "mass_center/acceleration": ("t,ddx,ddy,ddz,ddtheta_x,ddtheta_y", 1),
+                    "bearing_loads": ("t," + loads, 1),
+                    "stiffness/samples": ("t," + ",".join(f"k{i}{j}" for i in range(1, 6)
+                                                          for j in range(1, 6)), 8)}
+        for topic, (columns, every) in expected.items():
+            for msg in g.messages(topic):
+                d0, d1 = msg.layout.dim
+                assert (d0.label, d1.label) == ("sample", columns)
+                assert (d0.stride, d1.size, d1.stride) == (d0.size * d1.size,
+                                                          len(columns.split(",")), d1.size)
+                assert len(msg.data) == d0.size * d1.size and d0.size > 0
+            _, rows = g.rows(topic)
+            # every sample since the previous message, none skipped
+            np.testing.assert_allclose(np.diff(rows[:, 0]), every / FS, rtol=1e-6)
+
+        _, pose = g.rows("mass_center/pose")
+        _, loads = g.rows("bearing_loads")
+        assert np.all(loads[:, 3] > 0) and np.all(loads[:, 8] < 0)  # preloads push apart
+        for topic in ("stiffness", "damping"):
+            for msg in g.messages(topic):
+                rows_label, cols_label, m = unpack(msg)
+                assert ",".join(rows_label) == ",".join(cols_label) == dofs
+                assert m.shape == (5, 5) and np.all(np.diag(m) > 0)
+
+        # pose_stamped, /clock: the latest sample of a message, stamped with simulation time
+        last = {round(float(unpack(m)[2][-1, 0]) * 1e9): unpack(m)[2][-1] for m in
+                g.messages("mass_center/pose")}
+        for msg in g.messages("mass_center/pose_stamped")[:-2]:
+            ns = msg.header.stamp.sec * 10**9 + msg.header.stamp.nanosec
+            assert ns in last and msg.header.frame_id == "spindle"
+            p = msg.pose.position
+            assert (p.x, p.y, p.z) == tuple(last[ns][1:4])
+        clock_ns = [c.clock.sec * 10**9 + c.clock.nanosec for c in g.messages("/clock")]
+        assert set(clock_ns[:-2]) <= set(last) and clock_ns == sorted(clock_ns)
+
+        cfg = config_from_yaml(g.messages("spindle_config")[0].data)
+        assert cfg == load_config()
+        status, values = g.diagnostics()
+        assert status.name == "spindle_sim: twin" and status.hardware_id == "/spindle_sim"
+        assert status.level == DiagnosticStatus.OK, status.message
+        for key in ("achieved_real_time_factor", "step_cost_us", "overruns", "rejected_inputs",
+                    "sim_time_s", "samples_published"):
+            assert key in values
+        assert float(values["step_cost_us"]) > 0.0
+
+
+def test_wrench_step_is_balanced_by_the_bearing_loads():
+    """After settling, ΣΔF_b = W and Σ(ΔM_b + L_b × ΔF_b) = the moment of W about the mass
+    centre (W at the cutting nose), within 1 %."""
+    cfg = load_config().with_parameters(**BALANCED)
+    with Graph({**BALANCED, "real_time_factor": 2.0}) as g:
+        g.wait_for_time(0.1, "bearing_loads")
+        t_before = g.latest_t("bearing_loads")
+        w = np.array([300.0, -200.0, 400.0, 10.0, -6.0])
+        g.publish_wrench(*w)
+        g.wait_for_time(t_before + 0.7, "bearing_loads")
+        columns, rows = g.rows("bearing_loads")
+    t = rows[:, 0]
+    loads = rows[:, 1:].reshape(len(t), 2, 5)
+    before = loads[(t <= t_before) & (t > t_before - 0.05)].mean(axis=0)
+    after = loads[t > t[-1] - 0.1].mean(axis=0)
+    d = after - before  # ΔF_b = [Fx, Fy, Fz, Mx, My] per bearing
+    lb = np.array([b.position for b in cfg.bearings])
+    ln = cfg.rotor.cutting_nose_position
+    force = d[:, :3].sum(axis=0)
+    # r × F with r = (0, 0, L): (−L Fy, L Fx)
+    moment = np.array([(d[:, 3] - lb * d[:, 1]).sum(), (d[:, 4] + lb * d[:, 0]).sum()])
+    w_moment = np.array([w[3] - ln * w[1], w[4] + ln * w[0]])
+    assert np.linalg.norm(force - w[:3]) <= 0.01 * np.linalg.norm(w[:3])
+    assert np.linalg.norm(moment - w_moment) <= 0.01 * np.linalg.norm(w_moment)
+
+
+def _ball_pass_peak(rows, columns, t0, t1, column="k22") -> float:
+    """Frequency (Hz) of the largest line of K^cg element ``column`` in [t0, t1)."""
+    t = rows[:, 0]
+    x = rows[(t >= t0) & (t < t1), columns.index(column)]
+    spectrum = np.abs(np.fft.rfft((x - x.mean()) * np.hanning(x.size)))
+    freqs = np.fft.rfftfreq(x.size, np.mean(np.diff(t)))
+    return float(freqs[1 + np.argmax(spectrum[1:])])
+
+
+def test_speed_change_moves_the_ball_pass_line():
+    cfg = load_config().with_parameters(**LOAD_ZONE)
+    rotor = Rotor(cfg)
+    with Graph({**LOAD_ZONE, "real_time_factor": 4.0}) as g:
+        g.wait_for_time(1.3, "stiffness/samples")
+        assert g.set_parameter("speed_rpm", 3000.0).successful
+        t_set = g.latest_t("stiffness/samples")
+        g.wait_for_time(t_set + 1.4, "stiffness/samples")
+        columns, rows = g.rows("stiffness/samples")
+    resolution = 1.0  # Hz: 1 s windows
+    for rpm, (t0, t1) in ((1000.0, (0.2, 1.2)), (3000.0, (t_set + 0.3, t_set + 1.3))):
+        expected = rotor.characteristic_frequencies(rpm)["f_o"]
+        assert abs(_ball_pass_peak(rows, columns, t0, t1) - expected) <= 1.5 * resolution, rpm
+
+
+def test_invalid_wrenches_are_rejected_and_the_last_valid_one_kept():
+    with Graph({"real_time_factor": 1.0}) as g:
+        g.wait_for_time(0.05)
+        g.publish_wrench(100.0, 0.0, 0.0)
+        wait_until(lambda: np.allclose(g.twin._sim.wrench, [100.0, 0, 0, 0, 0]), "wrench")
+        for bad in ((math.nan, 0.0, 0.0), (0.0, 0.0, 0.0, 0.0, 0.0, math.inf),
+                    (2e4, 0.0, 0.0), (0.0, 0.0, 0.0, 900.0, 900.0)):
+            g.publish_wrench(*bad)
+        wait_until(lambda: g.diagnostics() and g.diagnostics()[1]["rejected_inputs"] == "4",
+                   "4 rejected inputs in diagnostics")
+        status, _ = g.diagnostics()
+        assert status.level == DiagnosticStatus.WARN and "cutting_force" in status.message
+        np.testing.assert_array_equal(g.twin._sim.wrench, [100.0, 0, 0, 0, 0])
+        t = g.latest_t()
+        g.wait_for_time(t + 0.1)  # still stepping
+
+
+def test_parameters_rejected_with_a_reason_and_applied_at_runtime():
+    with Graph({}) as g:
+        wait_until(lambda: g.count("spindle_config") >= 1, "spindle_config")
+        for name, value, words in (("speed_rpm", -5.0, ("speed_rpm", "range")),
+                                   ("speed_rpm", "fast", ("speed_rpm", "a number")),
+                                   ("max_cutting_force", 0.0, ("max_cutting_force", "(0,")),
+                                   ("rotor.mass", 6.0, ("read-only", "rotor.mass"))):
+            result = g.set_parameter(name, value)
+            assert not result.successful, (name, value)
+            assert all(w in result.reason for w in words), result.reason
+        assert g.set_parameter("speed_rpm", 2000).successful  # an integer is a number
+        wait_until(lambda: config_from_yaml(g.messages("spindle_config")[-1].data).speed_rpm
+                   == 2000.0, "republished spindle_config")
+        wait_until(lambda: g.diagnostics()[1]["speed_rpm"] == "2000", "diagnostics speed")
+
+
+def test_pause_reset_and_recovery_from_divergence():
+    with Graph({"real_time_factor": 2.0, "simulation.max_ball_deformation": 1e-5}) as g:
+        g.wait_for_time(0.1)
+        q0 = g.rows("mass_center/pose")[1][0, 1:]
+        assert g.call(SetBool, "/spindle_sim/pause", SetBool.Request(data=True)).success
+        time.sleep(0.1)  # messages in flight
+        n = g.count("mass_center/pose")
+        time.sleep(0.4)
+        assert g.count("mass_center/pose") == n
+        assert g.call(SetBool, "/spindle_sim/pause", SetBool.Request(data=False)).success
+        g.wait_for_time(g.latest_t() + 0.1)
+        _, rows = g.rows("mass_center/pose")
+        np.testing.assert_allclose(np.diff(rows[:, 0]), 1 / FS, rtol=1e-6)  # no gap
+
+        g.publish_wrench(2000.0)  # crushes a ball beyond max_ball_deformation
+        wait_until(lambda: g.diagnostics()[0].level == DiagnosticStatus.ERROR, "ERROR")
+        assert "max_ball_deformation" in g.diagnostics()[0].message
+        time.sleep(0.1)
+        n = g.count("mass_center/pose")
+        time.sleep(0.3)
+        assert g.count("mass_center/pose") == n  # stepping stopped, node still serving
+
+        reply = g.call(Trigger, "/spindle_sim/reset", Trigger.Request())
+        assert reply.success and "max_ball_deformation" in reply.message
+        t = g.latest_t()
+        g.wait_for_time(t + 0.2)
+        wait_until(lambda: g.diagnostics()[0].level == DiagnosticStatus.OK, "OK again")
+        _, rows = g.rows("mass_center/pose")
+        np.testing.assert_allclose(rows[-1, 1:], q0, rtol=0.0, atol=1e-8)  # equilibrium
+
+
+# --- console script ---------------------------------------------------------------------------
+def test_rows_follow_the_sample_rate_in_real_time(procs):
+    """At real-time factor 1, the rows published over a few seconds of wall time are
+    sample rate × wall time within one publish period."""
+    with Graph() as g:
+        procs.append(start_twin())
+        wait_until(lambda: g.count("mass_center/pose") > 0, "the twin's first message")
+        wait_until(lambda: (g.timed("mass_center/pose")[-1][0]
+                            - g.timed("mass_center/pose")[0][0]) > 4.0, "4 s of messages")
+        msgs = g.timed("mass_center/pose")
+    recv = np.array([w for w, _ in msgs])
+    i0 = int(np.searchsorted(recv, recv[0] + 0.5))  # past start-up
+    blocks = [unpack(m)[2] for _, m in msgs]
+    rows = sum(b.shape[0] for b in blocks[i0 + 1:])
+    assert abs(rows - FS * (recv[-1] - recv[i0])) <= FS / 100.0
+    assert blocks[-1][-1, 0] - blocks[i0][-1, 0] == pytest.approx(rows / FS, abs=1e-9)
+
+
+@pytest.mark.parametrize("sig", [signal.SIGTERM, signal.SIGINT])
+def test_signal_exits_cleanly(procs, sig):
+    with Graph() as g:
+        procs.append(start_twin())
+        wait_until(lambda: g.count("mass_center/pose") > 0, "the twin's first message")
+    procs[0].send_signal(sig)
+    out, err = procs[0].communicate(timeout=WAIT_S)
+    assert procs[0].returncode == 0, err
+    assert "Traceback" not in err and "published" in err
+
+
+def test_max_duration_ends_with_status_0(procs):
+    procs.append(start_twin("max_duration:=0.5", "real_time_factor:=0.0"))
+    _, err = procs[0].communicate(timeout=WAIT_S)
+    assert procs[0].returncode == 0, err
+    assert "published 12800 samples up to t = 0.500000 s" in err
+
+
+@pytest.mark.parametrize("args, words", [
+    (["-p", "bearings.left.ball_count:=2"], "'bearings.left.ball_count' = 2"),
+    (["-p", "real_time_factor:=fast"], "'real_time_factor' = 'fast'"),
+    (["--params-file", "/nonexistent/spindle.yaml"], "'/nonexistent/spindle.yaml'"),
+])
+def test_bad_start_parameter_is_one_line_and_exit_2(args, words):
+    res = subprocess.run([str(BIN / "spindle_sim"), "--ros-args", *args], capture_output=True,
+                         text=True, timeout=WAIT_S)
+    assert res.returncode == 2
+    lines = res.stderr.strip().splitlines()
+    assert len(lines) == 1 and words in lines[0] and lines[0].startswith("spindle_sim: error:")
