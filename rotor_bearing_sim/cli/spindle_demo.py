@@ -1,44 +1,115 @@
-"""``spindle_demo``: the main job of ``make demo`` on the embedded default configuration.
+"""``spindle_demo``: the main job of ``make demo`` — the running twin on the embedded default.
 
-For now this is the modal analysis of the spindle (the ``spindle_modes`` report at 0 rpm and at
-the configured speed, about the static equilibrium under gravity). ``--duration`` and ``--out``
-are accepted for the running twin that replaces it and are ignored until then.
+Starts ``mcap_recorder`` and ``spindle_sim`` (as ``ros2 run`` would, each its own process) for a
+bounded simulated time, stops the recorder once the twin has exited, then analyses the log as
+``spindle_fft`` does: the vertical displacement y and the element K_35 of K^cg. Leaves in
+``--out``: ``spindle.mcap``, ``spectrum_y.png``, ``spectrum_k35.png`` and ``summary.json``.
 """
 from __future__ import annotations
 
+import json
+import os
+import signal
+import subprocess
 import sys
+import tempfile
+import time
 from typing import Sequence
 
-from ..model import EquilibriumError
-from .common import config_from_args, finite_float, parser, run
-from .spindle_modes import DEFAULT_CONFIG_NAME, analyse, render
+from ..config import to_yaml
+from . import common, spindle_fft
 
 PROG = "spindle_demo"
+STARTUP_TIMEOUT_S = 60.0  # first start compiles the kernels (numba cache)
 
 
-def build_parser():
-    p = parser(PROG, "Demo on the default spindle: its natural frequencies at 0 rpm and at the "
-                     "configured speed, about the static equilibrium under gravity.")
-    p.add_argument("--duration", type=finite_float, metavar="S",
-                   help="simulated seconds of the running twin (ignored for now)")
-    p.add_argument("--out", metavar="DIR", help="output directory (ignored for now)")
+def build_parser() -> common.Parser:
+    p = common.parser(PROG, "Run the spindle twin with the MCAP recorder for a bounded time, "
+                            "then the spectra of y and K_35 from the log.")
+    p.add_argument("--duration", type=common.finite_float, default=10.0, metavar="S",
+                   help="simulated seconds (default 10)")
+    p.add_argument("--out", default="demo_output", metavar="DIR",
+                   help="output directory (default demo_output); its spindle.mcap is replaced")
+    p.add_argument("--real-time-factor", type=common.finite_float, default=1.0, metavar="F",
+                   help="simulated s per wall s (default 1; 0 = as fast as possible)")
     return p
+
+
+def _node(module: str, params_file: str, *params: str) -> list[str]:
+    argv = [sys.executable, "-m", f"rotor_bearing_sim.nodes.{module}", "--ros-args"]
+    if params_file:
+        argv += ["--params-file", params_file]
+    for p in params:
+        argv += ["-p", p]
+    return argv
+
+
+def _stop(proc: subprocess.Popen, timeout: float = 20.0) -> int:
+    if proc.poll() is None:
+        proc.send_signal(signal.SIGINT)
+        try:
+            return proc.wait(timeout)
+        except subprocess.TimeoutExpired:
+            proc.kill()
+    return proc.wait()
 
 
 def _main(argv) -> int:
     args = build_parser().parse_args(argv)
-    cfg = config_from_args(args)
-    if args.duration is not None or args.out is not None:
-        print(f"{PROG}: note: --duration and --out are ignored until the running twin exists; "
-              "showing the modal analysis", file=sys.stderr)
-    speeds = sorted({0.0, cfg.speed_rpm})
-    result = analyse(cfg, speeds, cfg.model.coupling, "equilibrium")
-    print(render(result, args.config or DEFAULT_CONFIG_NAME))
+    if args.duration <= 0.0:
+        raise common.UsageError(f"--duration {args.duration:g}: must be > 0 s")
+    cfg = common.config_from_args(args)
+    cfg = cfg.with_parameters(max_duration=args.duration,
+                              real_time_factor=args.real_time_factor)
+    os.makedirs(args.out, exist_ok=True)
+    log = os.path.join(args.out, "spindle.mcap")
+    if os.path.exists(log):
+        os.remove(log)
+    with tempfile.NamedTemporaryFile("w", suffix=".yaml", delete=False) as f:
+        f.write(to_yaml(cfg))  # the effective configuration, overrides included
+        params_file = f.name
+    try:
+        recorder = subprocess.Popen(_node("mcap_recorder", "", f"output:={log}"))
+        time.sleep(1.0)  # let the recorder discover the twin's topics as they appear
+        start = time.monotonic()
+        twin = subprocess.run(_node("spindle_sim", params_file),
+                              timeout=STARTUP_TIMEOUT_S + 10.0 * args.duration + 60.0)
+        wall = time.monotonic() - start
+        time.sleep(0.5)
+        rec_status = _stop(recorder)
+    finally:
+        os.unlink(params_file)
+        if "recorder" in locals() and recorder.poll() is None:
+            recorder.kill()
+    if twin.returncode != 0:
+        print(f"{PROG}: error: spindle_sim exited with status {twin.returncode}",
+              file=sys.stderr)
+        return 1
+    if rec_status != 0:
+        print(f"{PROG}: error: mcap_recorder exited with status {rec_status}", file=sys.stderr)
+        return 1
+    summary = {"log": log, "simulated_s": args.duration, "wall_s": wall, "analyses": {}}
+    for name, extra in (("y", ["--topic", "mass_center/pose", "--column", "y"]),
+                        ("k35", ["--element", "3,5"])):
+        png = os.path.join(args.out, f"spectrum_{name}.png")
+        fft_args = spindle_fft.build_parser().parse_args([log, *extra, "--plot", png])
+        result, data = spindle_fft.analyse(fft_args)
+        spindle_fft.write_plot(fft_args, result, data)
+        summary["analyses"][name] = {"plot": png, **{k: result[k] for k in (
+            "signal", "unit", "frequency_resolution_hz", "peaks",
+            "characteristic_frequencies_hz")}}
+    with open(os.path.join(args.out, "summary.json"), "w") as f:
+        json.dump(common.to_jsonable(summary), f, indent=2)
+    print(f"\n{PROG}: {args.duration:g} s simulated in {wall:.1f} s wall; log {log}")
+    for name, res in summary["analyses"].items():
+        top = ", ".join(f"{p['frequency_hz']:.2f} Hz {p['label'] or '?'} "
+                        f"({p['amplitude']:.3g} {res['unit']})" for p in res["peaks"][:4])
+        print(f"  {res['signal']}: {top}  → {res['plot']}")
     return 0
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    return run(PROG, lambda: _main(argv), errors=(EquilibriumError,))
+    return common.run(PROG, lambda: _main(argv), errors=(spindle_fft.LogError,))
 
 
 if __name__ == "__main__":

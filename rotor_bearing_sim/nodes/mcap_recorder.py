@@ -29,7 +29,8 @@ from ..recording.writer import COMPRESSIONS, Recording, default_output
 NODE_NAME = "mcap_recorder"
 #: the twin's topics (relative: resolved in the recorder's namespace), then its inputs and globals
 DEFAULT_TOPICS = ("mass_center/pose", "mass_center/acceleration", "mass_center/pose_stamped",
-                  "bearing_loads", "stiffness", "damping", "cutting_force", "spindle_config",
+                  "bearing_loads", "stiffness", "stiffness/samples", "damping", "cutting_force",
+                  "spindle_config",
                   "/diagnostics", "/clock")
 ALL_TOPICS = "*"
 #: subscription history (messages queued per topic while the recorder is busy)
