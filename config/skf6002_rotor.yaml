@@ -27,6 +27,10 @@ spindle_sim:
       eccentricity_b: 0.0          # ASSUMED: the unbalance phase is arbitrary; mu_a alone sets its 0.9 N magnitude
       static_force: [0.0, 0.0, 0.0, 0.0, 0.0]  # the only constant load is the weight
       cutting_nose_position: 0.0   # PLACEHOLDER: no cutting nose on this test rotor
+    simulation:
+      steps_per_sample: 32         # the ball damping switches on and off with each intermittent
+                                   # contact, where fixed-step RK4 loses an order: a 1.2 us step
+                                   # keeps it within 1e-3 of DOP853 (test_dynamics)
     bearings:
       names: [left, right]         # ASSUMED: two identical bearings (see above)
       left:

@@ -7,10 +7,11 @@ spectra. Import it in a notebook::
     modal_analysis(rotor, 1000.0).frequencies_hz
 """
 from .bearing import Bearing, CharacteristicFrequencies
-from .equilibrium import EquilibriumError, bearing_displacement, static_equilibrium
+from .equilibrium import (EquilibriumError, bearing_displacement, quasi_linear_equilibrium,
+                          static_equilibrium)
 from .modal import ModalResults, campbell, eq68_frequencies, modal_analysis
 from .rotor import Rotor, shaft_speed
 
 __all__ = ["Bearing", "CharacteristicFrequencies", "EquilibriumError", "ModalResults", "Rotor",
            "bearing_displacement", "campbell", "eq68_frequencies", "modal_analysis",
-           "shaft_speed", "static_equilibrium"]
+           "quasi_linear_equilibrium", "shaft_speed", "static_equilibrium"]

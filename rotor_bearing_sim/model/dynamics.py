@@ -25,7 +25,7 @@ from numba import njit
 
 from ..config import SpindleConfig
 from . import kernel
-from .equilibrium import static_equilibrium
+from .equilibrium import quasi_linear_equilibrium, static_equilibrium
 from .kernel import (FASTMATH, JIT, P_CAGE, P_POS, bearing_load, max_deformation, rotor_load,
                      to_bearing)
 from .rotor import Rotor, shaft_speed
@@ -380,8 +380,12 @@ class Simulator:
         self.shaft_angle = 0.0
         self.sample_index = 0
         self.state = np.zeros(10)
-        self.equilibrium = (static_equilibrium(r) if sim.initial_state == "equilibrium"
-                            else np.zeros(5))
+        if sim.initial_state == "zero":
+            self.equilibrium = np.zeros(5)
+        elif quasi:  # at rest in its own (Eq 67) equilibrium, not the nonlinear one
+            self.equilibrium = quasi_linear_equilibrium(r, coupling=config.model.coupling)
+        else:
+            self.equilibrium = static_equilibrium(r)
         self.reset()
 
     # --- inputs ---------------------------------------------------------------------------

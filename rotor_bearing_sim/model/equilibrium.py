@@ -99,3 +99,19 @@ def static_equilibrium(rotor: Rotor, extra_load=None, shaft_angle: float = 0.0) 
     tol = 1e-10 * (np.linalg.norm(target) + 1.0)
     return _newton(residual, np.zeros(5), _weights(max(rm, span)), k_ref, tol,
                    rotor.config.simulation.max_ball_deformation, "rotor static equilibrium")
+
+
+def quasi_linear_equilibrium(rotor: Rotor, q0=None, coupling: str = "full",
+                             shaft_angle: float = 0.0, max_iter: int = 100) -> np.ndarray:
+    """q (m, rad) at rest in the quasi-linear model of Eq 67: K^cg(q) q = static load, by
+    fixed-point iteration from ``q0`` (default: the nonlinear :func:`static_equilibrium`).
+    ``coupling='diagonal'`` uses K_inc."""
+    target = rotor.static_load()
+    q = static_equilibrium(rotor, shaft_angle=shaft_angle) if q0 is None else np.array(q0)
+    for _ in range(max_iter):
+        q_next = np.linalg.solve(rotor.stiffness_matrix(q, shaft_angle, coupling), target)
+        if np.allclose(q_next, q, rtol=1e-12, atol=1e-18):
+            return q_next
+        q = q_next
+    raise EquilibriumError("quasi-linear static equilibrium: the iteration K^cg(q) q = F did "
+                           f"not settle in {max_iter} steps")
