@@ -8,15 +8,15 @@ STAMP   = $(VENV)/.installed
 # DDS traffic stays on this machine; each command picks its own domain unless one is given.
 export ROS_AUTOMATIC_DISCOVERY_RANGE ?= LOCALHOST
 export ROS_DOMAIN_ID ?= 73
-# Compiled kernels are cached per version of the model sources: numba checks only the timestamp
-# of a cached function's own file, not of the kernels inlined into it.
-MODEL_HASH := $(shell cat rotor_bearing_sim/model/*.py | sha1sum | cut -c1-12)
+# Compiled kernels are cached per version of their sources (kernel.py, dynamics.py): numba checks
+# only the timestamp of a cached function's own file, not of the kernels inlined into it.
+MODEL_HASH := $(shell cat rotor_bearing_sim/model/kernel.py rotor_bearing_sim/model/dynamics.py | sha1sum | cut -c1-12)
 export NUMBA_CACHE_DIR ?= $(CURDIR)/.numba_cache/$(MODEL_HASH)
 
 DURATION ?= 10
 OUT      ?= demo_output
 
-.PHONY: setup demo test bench soak clean
+.PHONY: setup demo test bench soak reproduce clean
 
 setup: $(STAMP)
 
@@ -36,6 +36,9 @@ test: $(STAMP)
 bench: $(STAMP)
 	$(BIN)/spindle_bench
 	$(BIN)/python benchmarks/node_cost.py
+
+reproduce: $(STAMP)
+	$(BIN)/spindle_reproduce --out $(OUT)/reproduction
 
 soak: $(STAMP)
 	$(BIN)/python benchmarks/soak.py --minutes 10

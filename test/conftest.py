@@ -3,15 +3,16 @@
 DDS isolation (before anything imports rclpy): ROS 2 traffic stays on this machine and each test
 run picks its own domain, derived from the PID (100-199, below the 232 limit), unless the caller
 exported one. Numba's compiled kernels are cached in the repository's ``.numba_cache``, per
-version of the model sources (as the Makefile does: numba does not see kernels inlined from
-another file change), so that CLI subprocesses start quickly.
+version of their sources kernel.py and dynamics.py (as the Makefile does: numba does not see a
+change of a kernel inlined from another file), so that CLI subprocesses start quickly.
 """
 import hashlib
 import os
 from pathlib import Path
 
 REPO = Path(__file__).resolve().parent.parent
-_MODEL = b"".join(p.read_bytes() for p in sorted((REPO / "rotor_bearing_sim" / "model").glob("*.py")))
+_MODEL = b"".join((REPO / "rotor_bearing_sim" / "model" / name).read_bytes()
+                  for name in ("kernel.py", "dynamics.py"))
 
 os.environ.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
 os.environ.setdefault("ROS_DOMAIN_ID", str(100 + os.getpid() % 100))

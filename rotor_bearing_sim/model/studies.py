@@ -24,7 +24,7 @@ from ..config import SpindleConfig
 from .bearing import Bearing
 from .dynamics import Simulator
 from .equilibrium import static_equilibrium
-from .modal import ModalResults, campbell, eq68_frequencies, modal_analysis
+from .modal import ModalResults, campbell, eq68_frequencies
 from .rotor import Rotor, shaft_speed
 
 #: configuration overrides of each stiffness formulation (Section 3.4): the time-varying K^cg
@@ -265,9 +265,10 @@ def time_varying_stiffness(config: SpindleConfig, duration: float, *,
     at constant speed and return the last ``duration`` s, with K^cg at about ``matrix_rate``
     (Hz; a whole divisor of the sample rate).
 
-    The run starts at the initial state of ``config`` (default: the static equilibrium under
-    gravity and ``rotor.static_force``), shaft angle 0; ``wrench`` [Fx, Fy, Fz, Mx, My] (N,
-    N·m) at the cutting nose (``rotor.cutting_nose_position``) is applied from t = 0, a step.
+    The run starts at the initial state of ``config`` (default: at rest in the static
+    equilibrium of the formulation's model under gravity and ``rotor.static_force``), shaft
+    angle 0; ``wrench`` [Fx, Fy, Fz, Mx, My] (N, N·m) at the cutting nose
+    (``rotor.cutting_nose_position``) is applied from t = 0, a step.
     K^cg is always the full matrix of Eq 54 at the simulated state (for 'diagonal' too: the
     dynamics use K_inc, D_inc, but its off-diagonal elements are still defined, as in Fig 11)."""
     cfg = formulation_config(config, formulation)
