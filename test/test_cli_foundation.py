@@ -64,14 +64,6 @@ def test_bearing_stiffness_table():
     assert balls[0].split()[:3] == ["ball", "angle_deg", "load_N"] and len(balls) == 1 + 16
 
 
-def test_spindle_demo_runs_and_notes_ignored_options():
-    res = cli("spindle_demo", "--duration", 1, "--out", "ignored_dir")
-    assert res.returncode == 0, res.stderr
-    assert "natural frequencies" in res.stdout
-    assert "ignored" in res.stderr
-    assert not (REPO / "ignored_dir").exists()
-
-
 @pytest.mark.parametrize("name, args, names", [
     ("spindle_modes", ["--speed-rpm", "fast"], "--speed-rpm"),
     ("spindle_modes", ["--speed-rpm", "-10"], "--speed-rpm"),

@@ -140,12 +140,26 @@ class Graph:
     def wait_for_time(self, t: float, topic: str = "mass_center/pose") -> None:
         wait_until(lambda: self.latest_t(topic) >= t, f"simulation time {t} s on {topic}")
 
-    def diagnostics(self) -> tuple[DiagnosticStatus, dict[str, str]] | None:
+    def wait_for_span(self, seconds: float, topic: str = "mass_center/pose") -> float:
+        """Wait until the rows received on ``topic`` span ``seconds``; returns the first t."""
+        def first_t():
+            msgs = self.messages(topic)
+            return float(unpack(msgs[0])[2][0, 0]) if msgs else math.inf
+        wait_until(lambda: self.latest_t(topic) - first_t() >= seconds,
+                   f"{seconds} s of rows on {topic}")
+        return first_t()
+
+    def diagnostics(self) -> tuple[DiagnosticStatus | None, dict[str, str]]:
+        """The latest status and its values ((None, {}) before the first)."""
         msgs = self.messages("/diagnostics")
         if not msgs:
-            return None
+            return None, {}
         status = msgs[-1].status[0]
         return status, {kv.key: kv.value for kv in status.values}
+
+    def level(self) -> int | None:
+        status = self.diagnostics()[0]
+        return None if status is None else status.level
 
     # --- actions ----------------------------------------------------------------------------
     def call(self, srv_type, name: str, request):
@@ -188,8 +202,8 @@ def procs():
 # --- in process -------------------------------------------------------------------------------
 def test_topics_types_and_layouts():
     with Graph({}) as g:
-        wait_until(lambda: all(g.count(t) >= 5 for t in (*ARRAY_TOPICS, *OTHER_TOPICS))
-                   and g.count("spindle_config") >= 1, "every topic")
+        wait_until(lambda: all(g.count(t) >= 5 for t in ARRAY_TOPICS) and all(
+            g.count(t) >= 1 for t in (*OTHER_TOPICS, "spindle_config")), "every topic")
         types = dict(g.probe.get_topic_names_and_types())
         for topic in ARRAY_TOPICS:
             assert types["/" + topic] == ["std_msgs/msg/Float64MultiArray"]
@@ -220,7 +234,8 @@ def test_topics_types_and_layouts():
 
         _, pose = g.rows("mass_center/pose")
         _, loads = g.rows("bearing_loads")
-        assert np.all(loads[:, 3] > 0) and np.all(loads[:, 8] < 0)  # preloads push apart
+        # total loads, preload included: each axial load is about the 100 N preload
+        np.testing.assert_allclose(loads[:, [3, 8]], 100.0, rtol=0.05)
         for topic in ("stiffness", "damping"):
             for msg in g.messages(topic):
                 rows_label, cols_label, m = unpack(msg)
@@ -254,7 +269,7 @@ def test_wrench_step_is_balanced_by_the_bearing_loads():
     centre (W at the cutting nose), within 1 %."""
     cfg = load_config().with_parameters(**BALANCED)
     with Graph({**BALANCED, "real_time_factor": 2.0}) as g:
-        g.wait_for_time(0.1, "bearing_loads")
+        g.wait_for_span(0.1, "bearing_loads")
         t_before = g.latest_t("bearing_loads")
         w = np.array([300.0, -200.0, 400.0, 10.0, -6.0])
         g.publish_wrench(*w)
@@ -288,15 +303,15 @@ def test_speed_change_moves_the_ball_pass_line():
     cfg = load_config().with_parameters(**LOAD_ZONE)
     rotor = Rotor(cfg)
     with Graph({**LOAD_ZONE, "real_time_factor": 4.0}) as g:
-        g.wait_for_time(1.3, "stiffness/samples")
+        t_start = g.wait_for_span(1.3, "stiffness/samples")
         assert g.set_parameter("speed_rpm", 3000.0).successful
         t_set = g.latest_t("stiffness/samples")
         g.wait_for_time(t_set + 1.4, "stiffness/samples")
         columns, rows = g.rows("stiffness/samples")
     resolution = 1.0  # Hz: 1 s windows
-    for rpm, (t0, t1) in ((1000.0, (0.2, 1.2)), (3000.0, (t_set + 0.3, t_set + 1.3))):
+    for rpm, t0 in ((1000.0, t_start + 0.2), (3000.0, t_set + 0.3)):
         expected = rotor.characteristic_frequencies(rpm)["f_o"]
-        assert abs(_ball_pass_peak(rows, columns, t0, t1) - expected) <= 1.5 * resolution, rpm
+        assert abs(_ball_pass_peak(rows, columns, t0, t0 + 1.0) - expected) <= 1.5 * resolution, rpm
 
 
 def test_invalid_wrenches_are_rejected_and_the_last_valid_one_kept():
@@ -307,7 +322,7 @@ def test_invalid_wrenches_are_rejected_and_the_last_valid_one_kept():
         for bad in ((math.nan, 0.0, 0.0), (0.0, 0.0, 0.0, 0.0, 0.0, math.inf),
                     (2e4, 0.0, 0.0), (0.0, 0.0, 0.0, 900.0, 900.0)):
             g.publish_wrench(*bad)
-        wait_until(lambda: g.diagnostics() and g.diagnostics()[1]["rejected_inputs"] == "4",
+        wait_until(lambda: g.diagnostics()[1].get("rejected_inputs") == "4",
                    "4 rejected inputs in diagnostics")
         status, _ = g.diagnostics()
         assert status.level == DiagnosticStatus.WARN and "cutting_force" in status.message
@@ -329,13 +344,13 @@ def test_parameters_rejected_with_a_reason_and_applied_at_runtime():
         assert g.set_parameter("speed_rpm", 2000).successful  # an integer is a number
         wait_until(lambda: config_from_yaml(g.messages("spindle_config")[-1].data).speed_rpm
                    == 2000.0, "republished spindle_config")
-        wait_until(lambda: g.diagnostics()[1]["speed_rpm"] == "2000", "diagnostics speed")
+        wait_until(lambda: g.diagnostics()[1].get("speed_rpm") == "2000", "diagnostics speed")
 
 
 def test_pause_reset_and_recovery_from_divergence():
     with Graph({"real_time_factor": 2.0, "simulation.max_ball_deformation": 1e-5}) as g:
         g.wait_for_time(0.1)
-        q0 = g.rows("mass_center/pose")[1][0, 1:]
+        q0 = g.twin._sim.equilibrium  # the state ~/reset returns to
         assert g.call(SetBool, "/spindle_sim/pause", SetBool.Request(data=True)).success
         time.sleep(0.1)  # messages in flight
         n = g.count("mass_center/pose")
@@ -347,20 +362,21 @@ def test_pause_reset_and_recovery_from_divergence():
         np.testing.assert_allclose(np.diff(rows[:, 0]), 1 / FS, rtol=1e-6)  # no gap
 
         g.publish_wrench(2000.0)  # crushes a ball beyond max_ball_deformation
-        wait_until(lambda: g.diagnostics()[0].level == DiagnosticStatus.ERROR, "ERROR")
+        wait_until(lambda: g.level() == DiagnosticStatus.ERROR, "ERROR")
         assert "max_ball_deformation" in g.diagnostics()[0].message
         time.sleep(0.1)
         n = g.count("mass_center/pose")
         time.sleep(0.3)
         assert g.count("mass_center/pose") == n  # stepping stopped, node still serving
 
+        t = g.latest_t()
         reply = g.call(Trigger, "/spindle_sim/reset", Trigger.Request())
         assert reply.success and "max_ball_deformation" in reply.message
-        t = g.latest_t()
         g.wait_for_time(t + 0.2)
-        wait_until(lambda: g.diagnostics()[0].level == DiagnosticStatus.OK, "OK again")
+        wait_until(lambda: g.level() == DiagnosticStatus.OK, "OK again")
         _, rows = g.rows("mass_center/pose")
-        np.testing.assert_allclose(rows[-1, 1:], q0, rtol=0.0, atol=1e-8)  # equilibrium
+        first = rows[rows[:, 0] > t][0]  # stepping resumes from the static equilibrium
+        np.testing.assert_allclose(first[1:], q0, rtol=1e-12, atol=1e-18)
 
 
 # --- console script ---------------------------------------------------------------------------

@@ -10,11 +10,12 @@ keep up, a tick stops integrating at its compute budget and simulation time fall
 
     spindle_sim --ros-args --params-file config/grinding_spindle.yaml -p speed_rpm:=3000.0
 
-Topics (relative names, so namespaces and remapping work), all stamped with simulation time:
-``mass_center/pose``, ``mass_center/acceleration``, ``bearing_loads``, ``stiffness/samples``
-(Float64MultiArray sample arrays, see :mod:`.arrays`), ``stiffness``, ``damping`` (K^cg, D^cg at
-the latest sample), ``mass_center/pose_stamped``, ``/clock``, ``/diagnostics`` (1 Hz),
-``spindle_config`` (transient-local YAML of the effective configuration). Input
+Topics (relative names, so namespaces and remapping work; column ``t`` and every stamp are
+simulation time): ``mass_center/pose``, ``mass_center/acceleration``, ``bearing_loads``,
+``stiffness/samples`` (every ``stiffness_decimation``-th K^cg) (Float64MultiArray sample arrays,
+see :mod:`.arrays`), ``stiffness``, ``damping`` (K^cg, D^cg at the latest sample),
+``mass_center/pose_stamped``, ``/clock``, ``/diagnostics`` (1 Hz), ``spindle_config``
+(transient-local YAML of the effective configuration). Input
 ``cutting_force`` (geometry_msgs/Wrench at the cutting nose, spindle frame; torque.z is about the
 spin axis, not a degree of freedom, and is ignored). Services ``~/reset`` (Trigger: static
 equilibrium at rest, cutting wrench cleared) and ``~/pause`` (SetBool).
@@ -35,6 +36,7 @@ from rcl_interfaces.msg import (FloatingPointRange, IntegerRange, ParameterDescr
                                 SetParametersResult)
 from rclpy.clock import Clock, ClockType
 from rclpy.duration import Duration
+from rclpy.event_handler import PublisherEventCallbacks
 from rclpy.impl.implementation_singleton import rclpy_implementation as _rclpy
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from rosgraph_msgs.msg import Clock as ClockMsg
@@ -60,8 +62,9 @@ WARN_FRACTION = 0.95
 DIAGNOSTICS_PERIOD_S = 1.0
 #: history of the array topics (messages kept for a slow reliable subscriber: 1 s at 100 Hz)
 ARRAY_DEPTH = 100
-#: longest wait at exit for subscribers to acknowledge the last messages, s
-ACK_TIMEOUT_S = 1.0
+#: longest wait at exit for subscribers to acknowledge the last messages, s (a subscriber in
+#: another process acknowledged after about 1 s in our measurements)
+ACK_TIMEOUT_S = 2.0
 FRAME_ID = "spindle"  # the fixed spindle frame X_s Y_s Z_s
 
 MATRIX_LABELS = ",".join(DOF_NAMES)
@@ -121,17 +124,13 @@ class SpindleSimNode(StoppableNode):
         self._end_index = round(twin.max_duration * self._sim.sample_rate)  # 0: no end
         self._load_columns = bearing_load_columns(b.name for b in self.config.bearings)
 
-        self._pub = {name: self.create_publisher(Float64MultiArray, name, ARRAYS)
-                     for name in ("mass_center/pose", "mass_center/acceleration",
-                                  "bearing_loads", "stiffness", "damping")}
-        if twin.stiffness_decimation > 0:
-            self._pub["stiffness/samples"] = self.create_publisher(
-                Float64MultiArray, "stiffness/samples", ARRAYS)
-        self._pose_pub = self.create_publisher(PoseStamped, "mass_center/pose_stamped", 10)
-        self._clock_pub = (self.create_publisher(ClockMsg, "/clock", 10)
-                           if twin.publish_clock else None)
-        self._diag_pub = self.create_publisher(DiagnosticArray, "/diagnostics", 10)
-        self._config_pub = self.create_publisher(String, "spindle_config", LATCHED)
+        arrays = ["mass_center/pose", "mass_center/acceleration", "bearing_loads", "stiffness",
+                  "damping"] + (["stiffness/samples"] if twin.stiffness_decimation > 0 else [])
+        self._pub = {name: self._publisher(Float64MultiArray, name, ARRAYS) for name in arrays}
+        self._pose_pub = self._publisher(PoseStamped, "mass_center/pose_stamped", 10)
+        self._clock_pub = self._publisher(ClockMsg, "/clock", 10) if twin.publish_clock else None
+        self._diag_pub = self._publisher(DiagnosticArray, "/diagnostics", 10)
+        self._config_pub = self._publisher(String, "spindle_config", LATCHED)
         self.create_subscription(Wrench, "cutting_force", self._on_wrench, 10)
         self.create_service(Trigger, "~/reset", self._on_reset)
         self.create_service(SetBool, "~/pause", self._on_pause)
@@ -160,6 +159,13 @@ class SpindleSimNode(StoppableNode):
             f"{self._sim.sample_rate:g} samples/s, messages at {twin.publish_rate:g} Hz, "
             f"real_time_factor {twin.real_time_factor:g}"
             + (f", for {twin.max_duration:g} s" if self._end_index else ""))
+
+    def _publisher(self, msg_type, topic: str, qos):
+        """A publisher without the default QoS-event handlers (a subscriber with incompatible
+        QoS still warns on its side): they are in every executor wait set, and the executor's
+        per-wake cost is most of the node's own; about 1.5 % of a core less at 100 Hz."""
+        quiet = PublisherEventCallbacks(use_default_callbacks=False)
+        return self.create_publisher(msg_type, topic, qos, event_callbacks=quiet)
 
     # --- parameters -------------------------------------------------------------------------
     def _declare_parameters(self) -> SpindleConfig:
@@ -244,7 +250,8 @@ class SpindleSimNode(StoppableNode):
     def _on_pause(self, request, response):
         self._paused = bool(request.data)
         response.success = True
-        response.message = f"{'paused' if self._paused else 'running'} at t = {self._sim.time:.6f} s"
+        state = "paused" if self._paused else "running"
+        response.message = f"{state} at t = {self._sim.time:.6f} s"
         return response
 
     # --- stepping ---------------------------------------------------------------------------
@@ -291,7 +298,7 @@ class SpindleSimNode(StoppableNode):
         self._interval["cpu"] += time.perf_counter() - start
         self._interval["steps"] += done * sim.steps_per_sample
         self._interval["sim"] += done / sim.sample_rate
-        if n > 0 and not self._error:
+        if n > 0 and not self._error and self.config.twin.real_time_factor > 0.0:
             self._overruns += 1  # simulation time falls behind: the rest is not owed
             self._carry = 0.0
         if pieces:

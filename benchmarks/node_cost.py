@@ -1,0 +1,151 @@
+"""Cost of the ``spindle_sim`` node (issue 4) on the default configuration; prints figures.
+
+1. CPU % of one core at real-time factor 1 over ``--seconds`` (the twin's own user + system
+   time from /proc/<pid>/stat), with no subscriber and with one that takes every array message.
+2. The achieved real-time factor as fast as possible (real_time_factor 0), publishing included,
+   from the twin's /diagnostics, without and with that subscriber.
+
+The twin runs as the console script in a subprocess; this process is the subscriber.
+
+    .venv/bin/python benchmarks/node_cost.py [--seconds 10]
+"""
+from __future__ import annotations
+
+import argparse
+import os
+import subprocess
+import sys
+import threading
+import time
+from pathlib import Path
+
+os.environ.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
+os.environ.setdefault("ROS_DOMAIN_ID", str(100 + os.getpid() % 100))
+
+import rclpy  # noqa: E402
+from diagnostic_msgs.msg import DiagnosticArray  # noqa: E402
+from rclpy.executors import SingleThreadedExecutor  # noqa: E402
+from rclpy.node import Node  # noqa: E402
+from rclpy.qos import QoSProfile  # noqa: E402
+from std_msgs.msg import Float64MultiArray  # noqa: E402
+
+ARRAY_TOPICS = ("mass_center/pose", "mass_center/acceleration", "bearing_loads",
+                "stiffness/samples", "stiffness", "damping")
+CLOCK_TICKS = os.sysconf("SC_CLK_TCK")
+WARM_UP_S = 3.0  # start-up (imports, compiled-kernel cache) and discovery
+
+
+def cpu_seconds(pid: int) -> float:
+    """User + system CPU time of a process, s (/proc/<pid>/stat fields 14, 15)."""
+    fields = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()
+    return (int(fields[11]) + int(fields[12])) / CLOCK_TICKS
+
+
+def rss_mb(pid: int) -> float:
+    for line in Path(f"/proc/{pid}/status").read_text().splitlines():
+        if line.startswith("VmRSS:"):
+            return int(line.split()[1]) / 1024
+    return float("nan")
+
+
+class Twin:
+    """The console script in a subprocess, and a probe node on a thread that keeps the latest
+    diagnostics values and, with ``subscribe``, takes every array message (raw CDR)."""
+
+    def __init__(self, *params: str, subscribe: bool = False):
+        args = [str(Path(sys.executable).parent / "spindle_sim"), "--ros-args"]
+        for p in params:
+            args += ["-p", p]
+        self.proc = subprocess.Popen(args, stdout=subprocess.DEVNULL,
+                                     stderr=subprocess.DEVNULL)
+        self.context = rclpy.Context()
+        rclpy.init(context=self.context)
+        self.node = Node("twin_probe", context=self.context)
+        self.values: dict[str, str] = {}
+        self.sim_times: list[tuple[float, float]] = []  # (monotonic receive time, sim time s)
+        self.received_bytes = 0
+        self.node.create_subscription(DiagnosticArray, "/diagnostics", self._on_diagnostics, 10)
+        if subscribe:
+            for topic in ARRAY_TOPICS:
+                self.node.create_subscription(Float64MultiArray, topic, self._on_array,
+                                              QoSProfile(depth=100), raw=True)
+        self.executor = SingleThreadedExecutor(context=self.context)
+        self.executor.add_node(self.node)
+        self._thread = threading.Thread(target=self._spin, daemon=True)
+        self._thread.start()
+
+    def _on_diagnostics(self, msg: DiagnosticArray) -> None:
+        for status in msg.status:
+            if status.name.endswith(": twin"):
+                self.values = {kv.key: kv.value for kv in status.values}
+                self.sim_times.append((time.monotonic(), float(self.values["sim_time_s"])))
+
+    def _on_array(self, data: bytes) -> None:
+        self.received_bytes += len(data)
+
+    def _spin(self) -> None:
+        while self.context.ok():
+            try:
+                self.executor.spin_once(timeout_sec=0.05)
+            except Exception:  # context shut down while waiting
+                return
+
+    def wait_running(self, timeout: float = 60.0) -> None:
+        deadline = time.monotonic() + timeout
+        while "sim_time_s" not in self.values:
+            if time.monotonic() > deadline or self.proc.poll() is not None:
+                raise SystemExit("the twin did not start")
+            time.sleep(0.1)
+        time.sleep(WARM_UP_S)
+
+    def achieved(self, since: float) -> float:
+        """Real-time factor between the first and last diagnostics received after ``since``."""
+        pts = [(w, t) for w, t in self.sim_times if w >= since]
+        return (pts[-1][1] - pts[0][1]) / (pts[-1][0] - pts[0][0])
+
+    def close(self) -> None:
+        self.proc.terminate()
+        try:
+            self.proc.wait(timeout=30)
+        finally:
+            if self.proc.poll() is None:
+                self.proc.kill()
+            self.node.destroy_node()
+            rclpy.try_shutdown(context=self.context)
+            self._thread.join(timeout=5)
+
+
+def measure(seconds: float, subscribe: bool, *params: str) -> tuple[float, float, float]:
+    """(CPU % of one core, achieved real-time factor, MB/s received) over ``seconds``."""
+    twin = Twin(*params, subscribe=subscribe)
+    try:
+        twin.wait_running()
+        cpu0, wall0, bytes0 = cpu_seconds(twin.proc.pid), time.monotonic(), twin.received_bytes
+        time.sleep(seconds)
+        cpu1, wall1, bytes1 = cpu_seconds(twin.proc.pid), time.monotonic(), twin.received_bytes
+        achieved = twin.achieved(wall0)
+    finally:
+        twin.close()
+    wall = wall1 - wall0
+    return 100.0 * (cpu1 - cpu0) / wall, achieved, (bytes1 - bytes0) / wall / 1e6
+
+
+def main(argv=None) -> int:
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p.add_argument("--seconds", type=float, default=10.0, help="measurement window, s")
+    args = p.parse_args(argv)
+    print(f"spindle_sim, default configuration, {args.seconds:g} s windows "
+          f"(issue targets: <= 15 % of a core at factor 1, >= 15x as fast as possible)")
+    for factor, label in (("1.0", "real-time factor 1"), ("0.0", "as fast as possible")):
+        for subscribe in (False, True):
+            cpu, achieved, mbps = measure(args.seconds, subscribe,
+                                          f"real_time_factor:={factor}")
+            who = "one subscriber taking every array" if subscribe else "no subscriber"
+            print(f"  {label:20s} {who:34s} CPU {cpu:5.1f} % of a core, achieved "
+                  f"{achieved:6.2f}x real time" + (f", {mbps:.1f} MB/s received"
+                                                   if subscribe else ""))
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

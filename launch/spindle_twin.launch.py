@@ -1,0 +1,32 @@
+"""The spindle twin and the MCAP recorder, on a ROS 2 install with ``launch`` (not installable
+from PyPI: start the two console scripts by hand otherwise, see the README)::
+
+    ros2 launch rotor_bearing_sim spindle_twin.launch.py [params_file:=FILE] [output:=run.mcap]
+
+Both nodes read ``params_file`` (its ``spindle_sim:`` and ``mcap_recorder:`` sections, or
+``/**``); the default is the shipped grinding spindle. The recorder records the twin's topics.
+"""
+import os
+
+from ament_index_python.packages import get_package_share_directory
+from launch import LaunchDescription
+from launch.actions import DeclareLaunchArgument
+from launch.substitutions import LaunchConfiguration
+from launch_ros.actions import Node
+
+
+def generate_launch_description():
+    share = get_package_share_directory("rotor_bearing_sim")
+    params = LaunchConfiguration("params_file")
+    return LaunchDescription([
+        DeclareLaunchArgument(
+            "params_file", default_value=os.path.join(share, "config", "grinding_spindle.yaml"),
+            description="ROS 2 parameters file for the twin (and the recorder)"),
+        DeclareLaunchArgument(
+            "output", default_value="",
+            description="MCAP file or directory of the recording ('' = ./spindle_<UTC time>.mcap)"),
+        Node(package="rotor_bearing_sim", executable="spindle_sim", name="spindle_sim",
+             parameters=[params], output="screen"),
+        Node(package="rotor_bearing_sim", executable="mcap_recorder", name="mcap_recorder",
+             parameters=[params, {"output": LaunchConfiguration("output")}], output="screen"),
+    ])
