@@ -37,6 +37,7 @@ from rcl_interfaces.msg import (FloatingPointRange, IntegerRange, ParameterDescr
 from rclpy.clock import Clock, ClockType
 from rclpy.duration import Duration
 from rclpy.event_handler import PublisherEventCallbacks
+from rclpy.experimental import EventsExecutor
 from rclpy.impl.implementation_singleton import rclpy_implementation as _rclpy
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from rosgraph_msgs.msg import Clock as ClockMsg
@@ -452,7 +453,7 @@ def main(args=None) -> int:
     try:
         for path in _ros_params_files(argv):
             _check_params_file(path)
-        return run(NODE_NAME, SpindleSimNode, args, _help())
+        return run(NODE_NAME, SpindleSimNode, args, _help(), executor=EventsExecutor)
     except ConfigError as e:
         print(f"{NODE_NAME}: error: {e}", file=sys.stderr)
     except _rclpy.RCLError as e:  # rcl rejected the --ros-args

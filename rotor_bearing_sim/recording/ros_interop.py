@@ -12,7 +12,7 @@ from typing import Callable, Sequence
 
 import rclpy
 from rclpy.duration import Duration
-from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
+from rclpy.executors import Executor, ExternalShutdownException, SingleThreadedExecutor
 from rclpy.node import Node
 from rclpy.qos import (DurabilityPolicy, HistoryPolicy, LivelinessPolicy, QoSProfile,
                        ReliabilityPolicy)
@@ -131,7 +131,7 @@ def usage(prog: str, doc: str, parameters: dict[str, tuple]) -> str:
 
 
 def run(prog: str, make_node: Callable[[], StoppableNode], args=None, help_text: str = "",
-        drain_s: float = 2.0) -> int:
+        drain_s: float = 2.0, executor: Callable[[], Executor] = SingleThreadedExecutor) -> int:
     """Spin a node until SIGINT/SIGTERM (or ``node.finished``), take the messages that have
     already arrived (for at most ``drain_s``), close and destroy it. Returns the exit status:
     0; 2 with one line on stderr for a bad parameter or argument."""
@@ -154,16 +154,16 @@ def run(prog: str, make_node: Callable[[], StoppableNode], args=None, help_text:
         except ConfigError as e:
             print(f"{prog}: error: {e}", file=sys.stderr)
             return EXIT_USAGE
-        executor = SingleThreadedExecutor()
-        executor.add_node(node)
+        spinner = executor()
+        spinner.add_node(node)
         try:
             while not stop.is_set() and not node.finished:
-                executor.spin_once(timeout_sec=0.1)
+                spinner.spin_once(timeout_sec=0.1)
             node.stop()
             deadline = time.monotonic() + drain_s
             while time.monotonic() < deadline:
                 before = node.callbacks_run
-                executor.spin_once(timeout_sec=0.02)
+                spinner.spin_once(timeout_sec=0.02)
                 if node.callbacks_run == before:
                     break
         except ExternalShutdownException:
