@@ -48,11 +48,13 @@ STATUS_CRUSHED = 2
 
 
 class DivergenceError(RuntimeError):
-    """The integration stopped: non-finite state or a ball deformation past the bound."""
+    """The integration stopped: non-finite state or a ball deformation past the bound.
+    ``time`` (s) is when; ``samples`` holds the samples of the batch completed before it."""
 
-    def __init__(self, message: str, time: float):
+    def __init__(self, message: str, time: float, samples: "Samples"):
         super().__init__(message)
         self.time = time
+        self.samples = samples
 
 
 @dataclass(frozen=True)
@@ -433,7 +435,8 @@ class Simulator:
 
         ``matrices_every`` > 0 also records K^cg and D^cg at every sample whose running index
         (counted since construction, see ``sample_index``) is a multiple of it; 1 = every
-        sample. Raises :class:`DivergenceError` (state left at the last good step)."""
+        sample. Raises :class:`DivergenceError` (state left at the last good step; the samples
+        completed before it in ``.samples``)."""
         n = int(n_samples)
         every = int(matrices_every)
         nb = len(self.rotor.bearings)
@@ -453,16 +456,18 @@ class Simulator:
         self.shaft_angle += self._sv[S_OMEGA] * (t_end - self.time)
         self.time = t_end
         self.sample_index += done
+        m = int(np.searchsorted(rows, done))  # matrix rows among the completed samples
+        out = (Samples(t[:done], q[:done], qd[:done], qdd[:done], loads[:done], k[:m], d[:m],
+                       rows[:m]) if every > 0 else
+               Samples(t[:done], q[:done], qd[:done], qdd[:done], loads[:done]))
         if status == STATUS_CRUSHED:
             raise DivergenceError(f"diverged at t = {t_end:.6f} s: a ball deformation of "
                                   f"{dmax:.3g} m exceeds simulation.max_ball_deformation = "
-                                  f"{self._sv[S_MAXDEF]:.3g} m", t_end)
+                                  f"{self._sv[S_MAXDEF]:.3g} m", t_end, out)
         if status == STATUS_NONFINITE:
             raise DivergenceError(f"diverged at t = {t_end:.6f} s: the state is no longer "
-                                  "finite (reduce the step or the load)", t_end)
-        if every > 0:
-            return Samples(t, q, qd, qdd, loads, k, d, rows)
-        return Samples(t, q, qd, qdd, loads)
+                                  "finite (reduce the step or the load)", t_end, out)
+        return out
 
     def matrices(self) -> tuple[np.ndarray, np.ndarray]:
         """(K^cg, D^cg) at the current state (5×5 each, SI)."""

@@ -293,6 +293,7 @@ class SpindleSimNode(StoppableNode):
             n -= 1
             matrices = kd
         except DivergenceError as e:
+            pieces.append(e.samples)  # what was computed before it is still published
             self._error = str(e)
             self.get_logger().error(f"{e}; stepping stopped until ~/reset")
         done = sum(p.t.size for p in pieces)
@@ -302,7 +303,7 @@ class SpindleSimNode(StoppableNode):
         if n > 0 and not self._error and self.config.twin.real_time_factor > 0.0:
             self._overruns += 1  # simulation time falls behind: the rest is not owed
             self._carry = 0.0
-        if pieces:
+        if done:
             self._publish(pieces, matrices)
 
     def _publish(self, pieces, matrices) -> None:
