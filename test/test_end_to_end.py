@@ -7,7 +7,6 @@ that the ball pass shows in K^cg; 5 s of simulated time at 1000 rpm, as fast as 
 import json
 import subprocess
 import sys
-from pathlib import Path
 
 import numpy as np
 import pytest

@@ -15,16 +15,13 @@ from __future__ import annotations
 import threading
 import time
 
-from rcl_interfaces.msg import ParameterDescriptor
 from rclpy.duration import Duration
-from rclpy.exceptions import InvalidParameterTypeException, InvalidParameterValueException
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from rosgraph_msgs.msg import Clock
 
-from ..config import ConfigError
 from ..recording.reader import RecordingReader
-from ..recording.ros_interop import (StoppableNode, message_type, publisher_qos, run,
-                                     usage)
+from ..recording.ros_interop import (StoppableNode, bad_parameter, message_type, publisher_qos,
+                                     run, usage)
 
 NODE_NAME = "mcap_player"
 ALL_TOPICS = "*"
@@ -46,10 +43,6 @@ PARAMETERS = {
 }
 
 
-def _bad(name: str, value, allowed: str) -> ConfigError:
-    return ConfigError(f"parameter '{name}' = {value!r}: must be {allowed}")
-
-
 class McapPlayer(StoppableNode):
     """Publishes a recording on a playback thread; ``finished`` once it has played."""
 
@@ -59,7 +52,7 @@ class McapPlayer(StoppableNode):
         try:
             self._reader = RecordingReader(p["input"])
         except (OSError, ValueError) as e:
-            raise _bad("input", p["input"], f"a readable MCAP file or bag directory ({e})") \
+            raise bad_parameter("input", p["input"], f"a readable MCAP file or bag directory ({e})") \
                 from None
         self._rate = p["rate"]
         self._loop = p["loop"]
@@ -76,34 +69,25 @@ class McapPlayer(StoppableNode):
         self._thread.start()
 
     def _read_parameters(self) -> dict:
-        values = {}
-        for name, (default, description) in PARAMETERS.items():
-            descriptor = ParameterDescriptor(description=description, read_only=True,
-                                             dynamic_typing=isinstance(default, float))
-            try:
-                values[name] = self.declare_parameter(name, default, descriptor).value
-            except (InvalidParameterTypeException, InvalidParameterValueException) as e:
-                kind = {str: "a string", list: "a list of strings", int: "an integer",
-                        float: "a number", bool: "true or false"}[type(default)]
-                raise ConfigError(f"parameter '{name}': must be {kind} ({e})") from None
+        values = self.declare_read_only(PARAMETERS)
         v = values
         if not v["input"]:
-            raise _bad("input", v["input"], "the MCAP file or bag directory to play")
+            raise bad_parameter("input", v["input"], "the MCAP file or bag directory to play")
         for name, positive in (("rate", True), ("start_offset", False),
                                ("clock_frequency", False)):
             value = v[name]
             if isinstance(value, bool) or not isinstance(value, (int, float)) or not (
                     value > 0 if positive else value >= 0):
-                raise _bad(name, value, "a number " + ("> 0" if positive else ">= 0"))
+                raise bad_parameter(name, value, "a number " + ("> 0" if positive else ">= 0"))
             v[name] = float(value)
         if v["wait_for_subscribers"] < 0:
-            raise _bad("wait_for_subscribers", v["wait_for_subscribers"], ">= 0")
+            raise bad_parameter("wait_for_subscribers", v["wait_for_subscribers"], ">= 0")
         topics = v["topics"]
         if isinstance(topics, str):
             topics = [topics]
         if not (isinstance(topics, (list, tuple)) and topics
                 and all(isinstance(t, str) and t for t in topics)):
-            raise _bad("topics", topics, "a non-empty list of topic names, or ['*']")
+            raise bad_parameter("topics", topics, "a non-empty list of topic names, or ['*']")
         v["topics"] = list(topics)
         return v
 

@@ -16,14 +16,11 @@ from __future__ import annotations
 
 from functools import partial
 
-from rcl_interfaces.msg import ParameterDescriptor
 from rclpy.clock import Clock, ClockType
-from rclpy.exceptions import InvalidParameterTypeException, InvalidParameterValueException
 from std_srvs.srv import Trigger
 
-from ..config import ConfigError
-from ..recording.ros_interop import (StoppableNode, message_type, offered_qos, run,
-                                     subscription_qos, type_hash, usage)
+from ..recording.ros_interop import (StoppableNode, bad_parameter, message_type, offered_qos,
+                                     run, subscription_qos, type_hash, usage)
 from ..recording.writer import COMPRESSIONS, Recording, default_output
 
 NODE_NAME = "mcap_recorder"
@@ -54,10 +51,6 @@ PARAMETERS = {
 }
 
 
-def _bad(name: str, value, allowed: str) -> ConfigError:
-    return ConfigError(f"parameter '{name}' = {value!r}: must be {allowed}")
-
-
 class McapRecorder(StoppableNode):
     """Records the configured topics into a :class:`~rotor_bearing_sim.recording.writer.Recording`."""
 
@@ -69,13 +62,13 @@ class McapRecorder(StoppableNode):
         try:
             self._wanted = set() if self._all else {self.resolve_topic_name(t) for t in topics}
         except Exception as e:  # rclpy's InvalidTopicNameException and kin
-            raise _bad("topics", topics, f"valid topic names ({e})") from None
+            raise bad_parameter("topics", topics, f"valid topic names ({e})") from None
         try:
             self._recording = Recording(p["output"] or default_output(), p["compression"],
                                         p["chunk_size"], p["max_file_size"],
                                         int(p["max_duration"] * 1e9))
         except OSError as e:
-            raise _bad("output", p["output"], f"a new file or an empty directory ({e})") from None
+            raise bad_parameter("output", p["output"], f"a new file or an empty directory ({e})") from None
         self._recorded = {}
         self._skipped: set[str] = set()
         self._paused = False
@@ -91,35 +84,26 @@ class McapRecorder(StoppableNode):
         self._discover()
 
     def _read_parameters(self) -> dict:
-        values = {}
-        for name, (default, description) in PARAMETERS.items():
-            descriptor = ParameterDescriptor(description=description, read_only=True,
-                                             dynamic_typing=isinstance(default, float))
-            try:
-                values[name] = self.declare_parameter(name, default, descriptor).value
-            except (InvalidParameterTypeException, InvalidParameterValueException) as e:
-                kind = {str: "a string", list: "a list of strings", int: "an integer",
-                        float: "a number"}[type(default)]
-                raise ConfigError(f"parameter '{name}': must be {kind} ({e})") from None
+        values = self.declare_read_only(PARAMETERS)
         v = values
         topics = v["topics"]
         if isinstance(topics, str):
             topics = [topics]
         if not (isinstance(topics, (list, tuple)) and topics
                 and all(isinstance(t, str) and t for t in topics)):
-            raise _bad("topics", topics, "a non-empty list of topic names, or ['*']")
+            raise bad_parameter("topics", topics, "a non-empty list of topic names, or ['*']")
         v["topics"] = list(topics)
         if v["compression"] not in COMPRESSIONS:
-            raise _bad("compression", v["compression"], "one of " + ", ".join(COMPRESSIONS))
+            raise bad_parameter("compression", v["compression"], "one of " + ", ".join(COMPRESSIONS))
         if v["chunk_size"] < 1:
-            raise _bad("chunk_size", v["chunk_size"], "a positive number of bytes")
+            raise bad_parameter("chunk_size", v["chunk_size"], "a positive number of bytes")
         if v["max_file_size"] < 0:
-            raise _bad("max_file_size", v["max_file_size"], ">= 0 bytes")
+            raise bad_parameter("max_file_size", v["max_file_size"], ">= 0 bytes")
         for name, low_open in (("flush_interval", True), ("max_duration", False)):
             value = v[name]
             if isinstance(value, bool) or not isinstance(value, (int, float)) or not (
                     value > 0 if low_open else value >= 0):
-                raise _bad(name, value, "a number of seconds " + ("> 0" if low_open else ">= 0"))
+                raise bad_parameter(name, value, "a number of seconds " + ("> 0" if low_open else ">= 0"))
             v[name] = float(value)
         return v
 

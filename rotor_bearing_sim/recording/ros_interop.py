@@ -13,6 +13,8 @@ from typing import Callable, Sequence
 import rclpy
 from rclpy.duration import Duration
 from rclpy.executors import Executor, ExternalShutdownException, SingleThreadedExecutor
+from rcl_interfaces.msg import ParameterDescriptor
+from rclpy.exceptions import InvalidParameterTypeException, InvalidParameterValueException
 from rclpy.node import Node
 from rclpy.qos import (DurabilityPolicy, HistoryPolicy, LivelinessPolicy, QoSProfile,
                        ReliabilityPolicy)
@@ -120,6 +122,21 @@ class StoppableNode(Node):
     def close(self) -> None:
         """Release what the node holds (files) before it is destroyed."""
 
+    def declare_read_only(self, parameters: dict[str, tuple]) -> dict:
+        """Declare ``{name: (default, description)}`` read-only parameters; their values. A
+        value of the wrong type is a ConfigError naming the parameter."""
+        values = {}
+        for name, (default, description) in parameters.items():
+            descriptor = ParameterDescriptor(description=description, read_only=True,
+                                             dynamic_typing=isinstance(default, float))
+            try:
+                values[name] = self.declare_parameter(name, default, descriptor).value
+            except (InvalidParameterTypeException, InvalidParameterValueException) as e:
+                kind = {str: "a string", list: "a list of strings", int: "an integer",
+                        float: "a number", bool: "true or false"}[type(default)]
+                raise ConfigError(f"parameter '{name}': must be {kind} ({e})") from None
+        return values
+
 
 def usage(prog: str, doc: str, parameters: dict[str, tuple]) -> str:
     """``--help`` text: the node's docstring and its parameters (name, default, description)."""
@@ -128,6 +145,11 @@ def usage(prog: str, doc: str, parameters: dict[str, tuple]) -> str:
     lines += [f"  {name} (default {default!r}): {text}"
               for name, (default, text) in parameters.items()]
     return "\n".join(lines)
+
+
+def bad_parameter(name: str, value, allowed: str) -> ConfigError:
+    """The error for a node parameter, worded as the configuration schema words its own."""
+    return ConfigError(f"parameter '{name}' = {value!r}: must be {allowed}")
 
 
 def run(prog: str, make_node: Callable[[], StoppableNode], args=None, help_text: str = "",
