@@ -5,9 +5,13 @@ VENV   ?= .venv
 BIN     = $(VENV)/bin
 STAMP   = $(VENV)/.installed
 
-# DDS traffic stays on this machine; each command picks its own domain unless one is given.
+# DDS traffic stays on this machine; each make run picks its own domain (100-199, from the
+# shell's PID) unless one is given, so parallel runs do not see each other's nodes.
 export ROS_AUTOMATIC_DISCOVERY_RANGE ?= LOCALHOST
-export ROS_DOMAIN_ID ?= 73
+ifndef ROS_DOMAIN_ID
+ROS_DOMAIN_ID := $(shell echo $$(( $$$$ % 100 + 100 )))
+endif
+export ROS_DOMAIN_ID
 # Compiled kernels are cached per version of their sources (kernel.py, dynamics.py): numba checks
 # only the timestamp of a cached function's own file, not of the kernels inlined into it.
 MODEL_HASH := $(shell cat rotor_bearing_sim/model/kernel.py rotor_bearing_sim/model/dynamics.py | sha1sum | cut -c1-12)

@@ -6,7 +6,11 @@ import subprocess
 import sys
 from pathlib import Path
 
+import numpy as np
 import pytest
+
+from rotor_bearing_sim.config import load_config
+from rotor_bearing_sim.model import Bearing
 
 REPO = Path(__file__).resolve().parent.parent
 BIN = Path(sys.executable).parent
@@ -53,6 +57,23 @@ def test_bearing_stiffness_json_acbb_7039():
     assert len(out["ball_loads"]) == len(out["contact_angles_deg"]) == 12
     assert all(p >= 0.0 for p in out["ball_loads"]) and min(out["ball_loads"]) == 0.0
     assert all(k[i][i] > 0.0 for i in range(5))
+
+
+@pytest.mark.parametrize("config, bearing, load", [
+    ("acbb_7039.yaml", "test", [500.0, 500.0, 2000.0, 1.0, 1.0]),
+    ("grinding_spindle.yaml", "right", [30.0, -50.0, 150.0, 0.8, -0.5]),
+])
+def test_bearing_stiffness_displacement_carries_the_load(config, bearing, load):
+    """CONVENTIONS: 'a bearing carrying a load L' is the q^b with F^b(q^b) = L (preload
+    reaction included), tilt moments too."""
+    res = cli("bearing_stiffness", "--config", CONFIG / config, "--bearing", bearing,
+              "--load", *load, "--json")
+    assert res.returncode == 0, res.stderr
+    out = json.loads(res.stdout)
+    cfg = load_config(CONFIG / config)
+    carried = Bearing(cfg.bearing(bearing), cfg.model).load(out["displacement"])
+    np.testing.assert_allclose(carried, load, rtol=1e-8, atol=1e-8 * max(map(abs, load)))
+    assert np.abs(out["displacement"][3:]).max() > 0.0  # the moments tilt the ring
 
 
 def test_bearing_stiffness_table():

@@ -136,10 +136,10 @@ def test_rk4_matches_dop853_on_the_cutting_spindle():
 
 def test_rk4_matches_dop853_on_the_skf6002_rotor():
     """Clearance and intermittent contact (test_skf6002_contact_is_intermittent), as shipped.
-    FAILS at the shipped step (19.5 µs): the ball damping C_v Ṡ_j of Eq 55 switches on and off
-    with the contact, a jump in the right-hand side where fixed-step RK4 is first order; x, y
-    come out at 1.4e-3, 2.1e-3 (undamped: 1.5e-4). Fixed by simulation.steps_per_sample: 32 in
-    config/skf6002_rotor.yaml (1.1e-4)."""
+    The ball damping C_v Ṡ_j of Eq 55 switches on and off with the contact, a jump in the
+    right-hand side where fixed-step RK4 is first order: at 2 steps per sample x, y came out at
+    1.4e-3, 2.1e-3 (undamped: 1.5e-4), so config/skf6002_rotor.yaml ships
+    simulation.steps_per_sample: 32 (1.1e-4)."""
     sim = simulator(path=shipped_config("skf6002_rotor.yaml"))
     ratios, still = dop853_ratios(sim)
     assert ratios.size >= 2  # x and y (the symmetric rotor does not tilt)
@@ -353,10 +353,10 @@ def test_diagonal_coupling_agrees_axially_and_uncouples_the_lateral_motion():
 
 
 def test_every_contact_model_starts_at_rest_in_its_own_equilibrium():
-    """initial_state: equilibrium is the static equilibrium of the model that runs. FAILS for
-    quasi_linear and diagonal: they start at the nonlinear equilibrium, where K^cg(q) q (tangent)
-    ≠ Σ T_bᵀ[F_b(T_b q) − F_b(0)] (secant). quasi_linear is left 0.4 N out of balance axially
-    and starts with a 20 nm axial oscillation (its equilibrium has z = −20 nm, not −10 nm)."""
+    """initial_state: equilibrium is the static equilibrium of the model that runs: the
+    quasi-linear models start at their own rest state K^cg(q) q = F (quasi_linear_equilibrium),
+    not at the nonlinear one, where K^cg(q) q (tangent) ≠ Σ T_bᵀ[F_b(T_b q) − F_b(0)] (secant)
+    would leave 0.4 N out of balance axially."""
     for model in ("nonlinear", "quasi_linear", "diagonal"):
         sim = simulator(*UNDAMPED, *BALANCED, *MODELS[model])
         qdd = sim.derivative(0.0, sim.state)[5:]

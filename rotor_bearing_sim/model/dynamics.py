@@ -217,7 +217,9 @@ def _integrate(restoring, state, t0, phi0, h, steps_per_sample, rates, sv, param
     angles are exact (sin/cos) at each sample and advanced by rotation within it. The four
     stages are written out: no array views are made in the loop. K^cg and D^cg are written to
     out_k, out_d at the samples whose global index (first + i) is a multiple of ``every`` (> 0).
-    Returns (status, samples completed, time of the failure or end, ball deformation).
+    On a failure ``state`` is the last good state, at the returned time (the start of the
+    failing step). Returns (status, samples completed, time of the failure or end, ball
+    deformation).
     """
     nb = params.shape[0]
     mats = np.empty((5, 5, 5))
@@ -279,7 +281,7 @@ def _integrate(restoring, state, t0, phi0, h, steps_per_sample, rates, sv, param
                 state[:5] = q
                 state[5:] = qd
                 status = STATUS_CRUSHED if dmax > maxdef else STATUS_NONFINITE
-                return status, i, t, dmax
+                return status, i + (k > 0), t, dmax
             _rotate(trig_a, rot, trig_b)
             _rotate(trig_b, rot, trig_c)
             for m in range(5):
@@ -298,13 +300,18 @@ def _integrate(restoring, state, t0, phi0, h, steps_per_sample, rates, sv, param
             _rhs(restoring, q4, qd4, trig_c, rates, sv, params, rings, preload, tmat, work, mats,
                  loads, a4)
             finite = True
-            for m in range(5):
-                q[m] += sixth * (qd[m] + 2.0 * qd2[m] + 2.0 * qd3[m] + qd4[m])
-                qd[m] += sixth * (a1[m] + 2.0 * a2[m] + 2.0 * a3[m] + a4[m])
-                finite = finite and math.isfinite(q[m]) and math.isfinite(qd[m])
-            step += 1
+            for m in range(5):  # the new state goes to q2, qd2 first: q, qd stay the last good
+                q2[m] = q[m] + sixth * (qd[m] + 2.0 * qd2[m] + 2.0 * qd3[m] + qd4[m])
+                qd2[m] = qd[m] + sixth * (a1[m] + 2.0 * a2[m] + 2.0 * a3[m] + a4[m])
+                finite = finite and math.isfinite(q2[m]) and math.isfinite(qd2[m])
             if not finite:
-                return STATUS_NONFINITE, i + 1, t0 + step * h, dmax
+                state[:5] = q
+                state[5:] = qd
+                return STATUS_NONFINITE, i + (k > 0), t, dmax
+            for m in range(5):
+                q[m] = q2[m]
+                qd[m] = qd2[m]
+            step += 1
     state[:5] = q
     state[5:] = qd
     return STATUS_OK, n_samples, t0 + step * h, 0.0

@@ -20,7 +20,9 @@ derivatives are
     K^b = ∂F_e/∂q^b = Σ [n P_j/δ_j e_j e_jᵀ + P_j/S_j u_j u_jᵀ]     (Appendix A, corrected),
     D^b = ∂F_d/∂q̇^b = C_v Σ e_j e_jᵀ                                  (Appendix B, corrected).
 
-The fixed-frame ball angle ψ_j is the paper's Ω_c t + φ_j, so the rotating-frame algebra of
+As in Eq 55 the damping acts wherever the ball is in contact (δ_j > 0), whatever the sign of
+dS_j/dt: a separating ball may briefly pull (P_j + D_j < 0; on the SKF 6002 rotor about 1 % of
+contacts, down to −0.09 N). The fixed-frame ball angle ψ_j is the paper's Ω_c t + φ_j, so the rotating-frame algebra of
 Eqs 33–51 reduces to the expressions above. Ball angles come from the cage angle by a rotation
 of the fixed offsets (cos φ_j, sin φ_j): one cos/sin pair per call, none per ball, and a ball
 loop without branches that the compiler vectorises.

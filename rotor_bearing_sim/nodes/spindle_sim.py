@@ -11,8 +11,8 @@ keep up, a tick stops integrating at its compute budget and simulation time fall
     spindle_sim --ros-args --params-file config/grinding_spindle.yaml -p speed_rpm:=3000.0
 
 Topics (relative names, so namespaces and remapping work; column ``t`` and every stamp are
-simulation time): ``mass_center/pose``, ``mass_center/acceleration``, ``bearing_loads``,
-``stiffness/samples`` (every ``stiffness_decimation``-th K^cg) (Float64MultiArray sample arrays,
+simulation time): ``mass_center/pose``, ``mass_center/acceleration``, ``bearing_loads`` (total
+load on each outer ring, elastic + damping, preload included), ``stiffness/samples`` (every ``stiffness_decimation``-th K^cg) (Float64MultiArray sample arrays,
 see :mod:`.arrays`), ``stiffness``, ``damping`` (K^cg, D^cg at the latest sample),
 ``mass_center/pose_stamped``, ``/clock``, ``/diagnostics`` (1 Hz), ``spindle_config``
 (transient-local YAML of the effective configuration). Input
