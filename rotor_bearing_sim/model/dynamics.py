@@ -79,15 +79,17 @@ class Samples:
 
 @njit(**JIT)
 def _congruence_add(tmat, b, x, out):
-    """out += T_bᵀ X T_b (5×5 matrix products, Eqs 53 and 66)."""
+    """out += T_bᵀ X T_b (5×5 matrix products, Eqs 53 and 66; the zeros of T are skipped)."""
     for i in range(5):
         for j in range(5):
             acc = 0.0
             for k in range(5):
-                row = 0.0
-                for m in range(5):
-                    row += x[k, m] * tmat[b, m, j]
-                acc += tmat[b, k, i] * row
+                if tmat[b, k, i] != 0.0:
+                    row = 0.0
+                    for m in range(5):
+                        if tmat[b, m, j] != 0.0:
+                            row += x[k, m] * tmat[b, m, j]
+                    acc += tmat[b, k, i] * row
             out[i, j] += acc
 
 
@@ -142,7 +144,7 @@ def _nonlinear_load(q, qd, trig, rates, sv, params, rings, preload, tmat, work, 
     return rotor_load(params, rings, work, q, qd, trig, rates, preload, loads)
 
 
-@njit(**JIT)
+@njit(**JIT, inline="always")
 def _quasi_linear_load(q, qd, trig, rates, sv, params, rings, preload, tmat, work, mats, loads):
     """K^cg(q, ψc) q + D^cg(q, ψc) q̇ (Eq 67; diagonals only with diagonal coupling), and each
     bearing's load F_b(0) + K^b q^b + D^b q̇^b."""

@@ -189,8 +189,6 @@ def _matrices(params, rings, b, qb, cos_psi, sin_psi, stiff, damp):
     """K^b = Σ [n P/δ e eᵀ + P/S u uᵀ] and D^b = C_v Σ e eᵀ over the balls in contact."""
     rm, so, sa0, sr0, kbar, cv = _constants(params, b)
     n = HERTZ_EXPONENT
-    e = np.empty(5)
-    u = np.empty(5)
     for i in range(5):
         for k in range(5):
             stiff[i, k] = 0.0
@@ -205,22 +203,18 @@ def _matrices(params, rings, b, qb, cos_psi, sin_psi, stiff, damp):
         ca = sr / big_s
         sn = sa / big_s
         # e = ∇S = cos α g_r + sin α g_a;  g_r = [c, s, 0, 0, 0], g_a = [0, 0, 1, rm s, −rm c]
-        e[0] = ca * c
-        e[1] = ca * s
-        e[2] = sn
-        e[3] = sn * rm * s
-        e[4] = -sn * rm * c
-        u[0] = -sn * c
-        u[1] = -sn * s
-        u[2] = ca
-        u[3] = ca * rm * s
-        u[4] = -ca * rm * c
+        e = (ca * c, ca * s, sn, sn * rm * s, -sn * rm * c)
+        u = (-sn * c, -sn * s, ca, ca * rm * s, -ca * rm * c)  # the normal to e in (g_r, g_a)
         kn = n * pj / delta
         kg = pj / big_s
-        for i in range(5):
-            for k in range(5):
+        for i in range(5):  # symmetric: the upper triangle, mirrored below
+            for k in range(i, 5):
                 stiff[i, k] += kn * e[i] * e[k] + kg * u[i] * u[k]
                 damp[i, k] += cv * e[i] * e[k]
+    for i in range(5):
+        for k in range(i):
+            stiff[i, k] = stiff[k, i]
+            damp[i, k] = damp[k, i]
 
 
 @njit(**JIT)
