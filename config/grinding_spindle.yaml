@@ -35,6 +35,8 @@ spindle_sim:
     publish_clock: true            # node: publishes simulation time on /clock
     max_cutting_force: 10000.0     # node: reject cutting_force messages above 10 kN
     max_cutting_moment: 1000.0     # node: reject cutting moments above 1 kN m
+    stiffness_decimation: 8        # node: K^cg of every 8th sample (3.2 kHz) on stiffness/samples
+    max_duration: 0.0              # node: run until stopped
     bearings:
       names: [left, right]         # "Both bearings are identical" (Table 6)
       left:
