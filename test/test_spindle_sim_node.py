@@ -381,13 +381,14 @@ def test_pause_reset_and_recovery_from_divergence():
 
 # --- console script ---------------------------------------------------------------------------
 def test_rows_follow_the_sample_rate_in_real_time(procs):
-    """At real-time factor 1, the rows published over a few seconds of wall time are
-    sample rate × wall time within one publish period."""
+    """At real-time factor 1, the rows published over 10 s of wall time are sample rate × 10 s
+    within one publish period (issue 4)."""
     with Graph() as g:
         procs.append(start_twin())
         wait_until(lambda: g.count("mass_center/pose") > 0, "the twin's first message")
         wait_until(lambda: (g.timed("mass_center/pose")[-1][0]
-                            - g.timed("mass_center/pose")[0][0]) > 4.0, "4 s of messages")
+                            - g.timed("mass_center/pose")[0][0]) > 10.6, "10 s of messages",
+                   timeout=30.0)
         msgs = g.timed("mass_center/pose")
     recv = np.array([w for w, _ in msgs])
     i0 = int(np.searchsorted(recv, recv[0] + 0.5))  # past start-up
