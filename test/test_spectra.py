@@ -9,7 +9,8 @@ from rotor_bearing_sim.config import load_config
 from rotor_bearing_sim.model import Rotor, modal_analysis, static_equilibrium
 from rotor_bearing_sim.model.spectra import (Peak, amplitude_spectrum, characteristic_lines,
                                              find_peaks, label_peaks, spectrogram,
-                                             spindle_lines, uniform_sample_rate)
+                                             uniform_sample_rate)
+from rotor_bearing_sim.model.studies import spindle_lines
 
 FS = 1000.0  # Hz
 N = 4000  # 4 s: bins of 0.25 Hz

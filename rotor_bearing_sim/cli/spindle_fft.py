@@ -18,7 +18,7 @@ import numpy as np
 
 from ..logs import (SAMPLES_SUFFIX, LogError, McapLog, column_unit, config_at, element_column,
                     element_name, element_unit, parse_element)
-from ..model import spectra
+from ..model import spectra, studies
 from . import common
 
 PROG = "spindle_fft"
@@ -165,7 +165,7 @@ def analyse(args) -> tuple[dict, dict]:
         if source != "t" and cfg.twin.real_time_factor != 1.0:
             warnings.append(f"the twin ran at real_time_factor {cfg.twin.real_time_factor:g}: "
                             "publish-time frequencies are not simulation frequencies")
-        lines, modes = spectra.spindle_lines(cfg, harmonics=args.harmonics,
+        lines, modes = studies.spindle_lines(cfg, harmonics=args.harmonics,
                                              sidebands=args.sidebands, f_max=rate / 2.0)
     peaks = spectra.find_peaks(freqs, amps, max_peaks=args.peaks, f_max=args.fmax)
     peaks = spectra.label_peaks(peaks, lines, args.tolerance * resolution)

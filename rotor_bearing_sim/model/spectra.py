@@ -1,5 +1,6 @@
 """Spectra of sampled signals as the paper computes them (Section 3.4: "zero meaned and windowed
-using Hanning window"), peak lists, the spindle's characteristic lines and peak labelling.
+using Hanning window"), peak lists, characteristic lines (shaft, cage, ball pass, sidebands) and
+peak labelling. The lines of a configured spindle are ``studies.spindle_lines``.
 
 Plain functions over arrays in the style of :mod:`scipy.signal`. A signal ``x`` is a 1-D array of
 uniformly spaced samples at ``sample_rate`` (Hz); amplitudes carry the unit of ``x``.
@@ -20,13 +21,8 @@ from typing import Mapping, Sequence
 import numpy as np
 from scipy import signal
 
-from ..config import SpindleConfig
-from .equilibrium import EquilibriumError, static_equilibrium
-from .modal import modal_analysis
-from .rotor import Rotor
-
-__all__ = ["Mode", "Peak", "amplitude_spectrum", "characteristic_lines",
-           "find_peaks", "label_peaks", "spectrogram", "spindle_lines", "uniform_sample_rate"]
+__all__ = ["Peak", "amplitude_spectrum", "characteristic_lines", "find_peaks", "label_peaks",
+           "spectrogram", "uniform_sample_rate"]
 
 
 def _check_signal(x, sample_rate: float, minimum: int = 2) -> np.ndarray:
@@ -166,17 +162,6 @@ def find_peaks(frequencies_hz, amplitudes, *, min_amplitude: float = 0.0,
 
 
 # --- characteristic lines --------------------------------------------------------------------
-@dataclass(frozen=True)
-class Mode:
-    """A natural frequency as a characteristic line: ``name`` (f_n1, ...), ``frequency_hz``,
-    ``kind`` ('axial' / 'lateral') and ``whirl`` ('forward', 'backward' or '')."""
-
-    name: str
-    frequency_hz: float
-    kind: str
-    whirl: str
-
-
 def characteristic_lines(f_s: float, f_c: float | None = None, f_o: float | None = None,
                          bpfi: float | None = None, bsf: float | None = None, *,
                          harmonics: int = 4, sidebands: int = 2,
@@ -209,38 +194,6 @@ def characteristic_lines(f_s: float, f_c: float | None = None, f_o: float | None
     keep = {k: float(v) for k, v in lines.items()
             if v > 0.0 and (f_max is None or v <= f_max)}
     return dict(sorted(keep.items(), key=lambda kv: kv[1]))
-
-
-def spindle_lines(config: SpindleConfig, speed_rpm: float | None = None, *, harmonics: int = 4,
-                  sidebands: int = 2, f_max: float | None = None
-                  ) -> tuple[dict[str, float], list[Mode]]:
-    """The twin's characteristic lines (Hz) at ``speed_rpm`` (default: the configured speed)
-    and its natural frequencies from :func:`modal_analysis` about the static equilibrium
-    (q = 0 if there is none), with the configured coupling, damped.
-
-    Bearings of one geometry give unprefixed names; otherwise each bearing's lines are
-    prefixed '<name>.'. Returns ``(lines, modes)``: lines up to ``f_max``, every mode."""
-    rpm = config.speed_rpm if speed_rpm is None else speed_rpm
-    rotor = Rotor(config)
-    by_freqs: dict[tuple, list[str]] = {}
-    for b in rotor.bearings:
-        fr = b.frequencies(rpm)
-        by_freqs.setdefault((fr.cage, fr.bpfo, fr.bpfi, fr.bsf), []).append(b.name)
-    try:
-        q = static_equilibrium(rotor)
-    except EquilibriumError:
-        q = None
-    res = modal_analysis(rotor, rpm, q, coupling=config.model.coupling)
-    modes = [Mode(f"f_n{i + 1}", float(f), kind, whirl)
-             for i, (f, kind, whirl) in enumerate(zip(res.frequencies_hz, res.kinds, res.whirl))]
-    natural = {m.name: m.frequency_hz for m in modes}
-    lines: dict[str, float] = {}
-    for (f_c, f_o, bpfi, bsf), names in by_freqs.items():
-        prefix = "" if len(by_freqs) == 1 else "+".join(names) + "."
-        lines.update(characteristic_lines(rpm / 60.0, f_c, f_o, bpfi, bsf, harmonics=harmonics,
-                                          sidebands=sidebands, natural_hz=natural,
-                                          f_max=f_max, prefix=prefix))
-    return dict(sorted(lines.items(), key=lambda kv: kv[1])), modes
 
 
 def label_peaks(peaks: Sequence[Peak], lines: Mapping[str, float], tolerance_hz: float

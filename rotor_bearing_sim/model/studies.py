@@ -23,9 +23,10 @@ import numpy as np
 from ..config import SpindleConfig
 from .bearing import Bearing
 from .dynamics import Simulator
-from .equilibrium import static_equilibrium
-from .modal import ModalResults, campbell, eq68_frequencies
+from .equilibrium import EquilibriumError, static_equilibrium
+from .modal import ModalResults, campbell, eq68_frequencies, modal_analysis
 from .rotor import Rotor, shaft_speed
+from .spectra import characteristic_lines
 
 #: configuration overrides of each stiffness formulation (Section 3.4): the time-varying K^cg
 #: (balls orbit with the cage), the standard K_std (balls frozen, ψc = 0) and the diagonal
@@ -326,3 +327,47 @@ def line_levels(frequencies_hz, amplitudes, lines: Mapping[str, float], toleranc
         floor = float(np.median(a[band])) if band.any() else 0.0
         out[name] = LineLevel(float(freq), float(a[near].max()), floor)
     return out
+
+
+# --- the twin's lines, for naming spectral peaks ----------------------------------------------
+@dataclass(frozen=True)
+class Mode:
+    """A natural frequency as a characteristic line: ``name`` (f_n1, ...), ``frequency_hz``,
+    ``kind`` ('axial' / 'lateral') and ``whirl`` ('forward', 'backward' or '')."""
+
+    name: str
+    frequency_hz: float
+    kind: str
+    whirl: str
+
+
+def spindle_lines(config: SpindleConfig, speed_rpm: float | None = None, *, harmonics: int = 4,
+                  sidebands: int = 2, f_max: float | None = None
+                  ) -> tuple[dict[str, float], list[Mode]]:
+    """The twin's characteristic lines (Hz) at ``speed_rpm`` (default: the configured speed)
+    and its natural frequencies from :func:`modal_analysis` about the static equilibrium
+    (q = 0 if there is none), with the configured coupling, damped.
+
+    Bearings of one geometry give unprefixed names; otherwise each bearing's lines are
+    prefixed '<name>.'. Returns ``(lines, modes)``: lines up to ``f_max``, every mode."""
+    rpm = config.speed_rpm if speed_rpm is None else speed_rpm
+    rotor = Rotor(config)
+    by_freqs: dict[tuple, list[str]] = {}
+    for b in rotor.bearings:
+        fr = b.frequencies(rpm)
+        by_freqs.setdefault((fr.cage, fr.bpfo, fr.bpfi, fr.bsf), []).append(b.name)
+    try:
+        q = static_equilibrium(rotor)
+    except EquilibriumError:
+        q = None
+    res = modal_analysis(rotor, rpm, q, coupling=config.model.coupling)
+    modes = [Mode(f"f_n{i + 1}", float(f), kind, whirl)
+             for i, (f, kind, whirl) in enumerate(zip(res.frequencies_hz, res.kinds, res.whirl))]
+    natural = {m.name: m.frequency_hz for m in modes}
+    lines: dict[str, float] = {}
+    for (f_c, f_o, bpfi, bsf), names in by_freqs.items():
+        prefix = "" if len(by_freqs) == 1 else "+".join(names) + "."
+        lines.update(characteristic_lines(rpm / 60.0, f_c, f_o, bpfi, bsf, harmonics=harmonics,
+                                          sidebands=sidebands, natural_hz=natural,
+                                          f_max=f_max, prefix=prefix))
+    return dict(sorted(lines.items(), key=lambda kv: kv[1])), modes
