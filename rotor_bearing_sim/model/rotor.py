@@ -133,6 +133,9 @@ class Rotor:
         loads = self.evaluate(q, qd, shaft_angle, speed_rpm).loads - self.preload_loads
         return np.einsum("bji,bj->i", self.transformations, loads)
 
-    def characteristic_frequencies(self, speed_rpm: float) -> dict[str, float]:
-        """f_s, f_c, f_o (BPFO), BPFI, BSF of the first bearing, Hz."""
-        return self.bearings[0].frequencies(speed_rpm).as_dict()
+    def characteristic_frequencies(self, speed_rpm: float, bearing: str | None = None
+                                   ) -> dict[str, float]:
+        """f_s, f_c, f_o (BPFO), BPFI, BSF of bearing ``bearing`` (default: the first of
+        bearings.names; bearings of other geometry have other lines), Hz."""
+        name = self.bearing_names[0] if bearing is None else bearing
+        return self.bearings[self.bearing_names.index(name)].frequencies(speed_rpm).as_dict()
