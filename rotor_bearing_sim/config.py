@@ -131,6 +131,9 @@ GLOBAL_SPECS: tuple[ParamSpec, ...] = (
        "(8: 3.2 kHz at 25.6 kHz, Nyquist far above f_o); 0 = topic off", 0, 1000000),
     _P("max_duration", float, 0.0, "s", "simulated seconds after which the node exits with "
        "status 0; 0 = unlimited", 0.0, 1e9),
+    _P("wait_for_subscribers", int, 0, "", "hold simulation time at 0 until every array topic "
+       "and spindle_config has this many subscribers (e.g. 1 for a recorder that must see "
+       "everything); 0 = start at once", 0, 1000),
     _P("bearings.names", list, ["left", "right"], "", "bearing names; each has "
        "bearings.<name>.<field> parameters"),
 )
@@ -226,6 +229,7 @@ class TwinConfig:
     max_cutting_moment: float = 1e3
     stiffness_decimation: int = 8
     max_duration: float = 0.0
+    wait_for_subscribers: int = 0
 
 
 def _default_bearings() -> tuple[BearingConfig, ...]:
@@ -259,7 +263,7 @@ class SpindleConfig:
 
 _SECTIONS = {"rotor": "rotor", "model": "model", "simulation": "simulation"}
 _TWIN = ("real_time_factor", "publish_rate", "publish_clock", "max_cutting_force",
-         "max_cutting_moment", "stiffness_decimation", "max_duration")
+         "max_cutting_moment", "stiffness_decimation", "max_duration", "wait_for_subscribers")
 
 
 def global_spec(name: str) -> ParamSpec | None:

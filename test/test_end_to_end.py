@@ -13,6 +13,7 @@ import pytest
 
 from rotor_bearing_sim.cli import spindle_fft
 from rotor_bearing_sim.config import load_config
+from rotor_bearing_sim.logs import McapLog
 from rotor_bearing_sim.model import spectra
 from rotor_bearing_sim.model.dynamics import Simulator
 
@@ -47,6 +48,18 @@ def test_demo_leaves_log_plots_and_summary(demo):
     summary = json.loads((out / "summary.json").read_text())
     assert summary["simulated_s"] == DURATION
     assert "K_35" in res.stdout and "f_s" in res.stdout
+
+
+def test_recording_holds_every_sample(demo):
+    """The twin waits for the recorder (wait_for_subscribers), so the log holds every sample
+    from t = 0 to the end, none lost, and the configuration."""
+    out, _ = demo
+    log = McapLog(str(out / "spindle.mcap"))
+    t = log.array("mass_center/pose").t
+    rate = load_config(overrides=OVERRIDES).simulation.sample_rate
+    assert t[0] == 0.0 and t.size == round(DURATION * rate)
+    np.testing.assert_allclose(np.diff(t), 1.0 / rate, rtol=1e-6)
+    assert log.configs(near="/mass_center/pose")
 
 
 def test_unbalance_line_at_its_amplitude(demo, capsys):

@@ -59,8 +59,8 @@ def _main(argv) -> int:
     if args.duration <= 0.0:
         raise common.UsageError(f"--duration {args.duration:g}: must be > 0 s")
     cfg = common.config_from_args(args)
-    cfg = cfg.with_parameters(max_duration=args.duration,
-                              real_time_factor=args.real_time_factor)
+    cfg = cfg.with_parameters(max_duration=args.duration, real_time_factor=args.real_time_factor,
+                              wait_for_subscribers=1)  # the recorder sees every sample
     os.makedirs(args.out, exist_ok=True)
     log = os.path.join(args.out, "spindle.mcap")
     if os.path.exists(log):
@@ -70,10 +70,15 @@ def _main(argv) -> int:
         params_file = f.name
     try:
         recorder = subprocess.Popen(_node("mcap_recorder", "", f"output:={log}"))
-        time.sleep(1.0)  # let the recorder discover the twin's topics as they appear
         start = time.monotonic()
-        twin = subprocess.run(_node("spindle_sim", params_file),
-                              timeout=STARTUP_TIMEOUT_S + 10.0 * args.duration + 60.0)
+        limit = STARTUP_TIMEOUT_S + 10.0 * args.duration + 60.0
+        try:
+            twin = subprocess.run(_node("spindle_sim", params_file), timeout=limit)
+        except subprocess.TimeoutExpired:
+            print(f"{PROG}: error: spindle_sim did not finish within {limit:g} s (the twin "
+                  "waits for the recorder's subscriptions: did mcap_recorder start?)",
+                  file=sys.stderr)
+            return 1
         wall = time.monotonic() - start
         time.sleep(0.5)
         rec_status = _stop(recorder)

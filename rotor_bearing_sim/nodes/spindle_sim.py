@@ -140,6 +140,7 @@ class SpindleSimNode(StoppableNode):
         self._last_wall: float | None = None  # wall time of the previous tick (monotonic s)
         self._carry = 0.0  # fraction of a sample due but not yet run
         self._paused = False
+        self._waiting = self.config.twin.wait_for_subscribers > 0  # until the first step
         self._error = ""  # divergence reason: stepping stopped until ~/reset
         # counters (since start) and the diagnostics interval
         self._overruns = 0
@@ -237,6 +238,13 @@ class SpindleSimNode(StoppableNode):
         self.get_logger().warning(f"cutting_force rejected ({reason}); keeping the last valid "
                                   "wrench", throttle_duration_sec=1.0)
 
+    def _subscribed(self) -> bool:
+        """Every array topic and spindle_config has ``wait_for_subscribers`` subscribers."""
+        need = self.config.twin.wait_for_subscribers
+        pubs = [*self._pub.values(), self._config_pub]
+        self._waiting = any(p.get_subscription_count() < need for p in pubs)
+        return not self._waiting
+
     def _on_reset(self, _request, response):
         cleared = self._error
         self._sim.reset()
@@ -260,6 +268,8 @@ class SpindleSimNode(StoppableNode):
         now = time.monotonic()
         last, self._last_wall = self._last_wall, now
         if last is None or self._paused or self._error or self.finished:
+            return
+        if self._waiting and not self._subscribed():
             return
         twin, sim = self.config.twin, self._sim
         period = 1.0 / twin.publish_rate
@@ -362,6 +372,9 @@ class SpindleSimNode(StoppableNode):
             level, message = DiagnosticStatus.ERROR, f"{self._error}; call ~/reset"
         elif self._paused:
             message = f"paused at t = {self._sim.time:.3f} s"
+        elif self._waiting:
+            message = (f"waiting for {self.config.twin.wait_for_subscribers} subscriber(s) on "
+                       "every topic")
         elif self.finished:
             message = f"finished at t = {self._sim.time:.3f} s"
         elif requested > 0 and achieved < WARN_FRACTION * requested:
