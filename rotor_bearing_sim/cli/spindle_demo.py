@@ -3,7 +3,8 @@
 Starts ``mcap_recorder`` and ``spindle_sim`` (as ``ros2 run`` would, each its own process) for a
 bounded simulated time, stops the recorder once the twin has exited, then analyses the log as
 ``spindle_fft`` does: the vertical displacement y and the element K_35 of K^cg. Leaves in
-``--out``: ``spindle.mcap``, ``spectrum_y.png``, ``spectrum_k35.png`` and ``summary.json``.
+``--out``: ``spindle.mcap``, ``spectrum_y.png``, ``spectrum_k35.png`` and ``summary.json``. The
+spectra leave out the start-up transient (the first 0.5 s, or a tenth of a shorter run).
 """
 from __future__ import annotations
 
@@ -97,7 +98,9 @@ def _main(argv) -> int:
     for name, extra in (("y", ["--topic", "mass_center/pose", "--column", "y"]),
                         ("k35", ["--element", "3,5"])):
         png = os.path.join(args.out, f"spectrum_{name}.png")
-        fft_args = spindle_fft.build_parser().parse_args([log, *extra, "--plot", png])
+        settle = min(0.5, 0.1 * args.duration)  # s: the start-up transient is left out
+        fft_args = spindle_fft.build_parser().parse_args(
+            [log, *extra, "--start", str(settle), "--plot", png])
         result, data = spindle_fft.analyse(fft_args)
         spindle_fft.write_plot(fft_args, result, data)
         summary["analyses"][name] = {"plot": png, **{k: result[k] for k in (
