@@ -24,6 +24,7 @@ DOF_NAMES = ("x", "y", "z", "theta_x", "theta_y")
 LOAD_NAMES = ("fx", "fy", "fz", "mx", "my")
 #: parameters every ROS 2 node has; accepted and ignored by the schema
 ROS_BUILTIN_PARAMETERS = ("use_sim_time", "start_type_description_service")
+MIN_CONFORMITY = 0.501  # smallest groove radius / ball diameter (Hertz point contact)
 
 
 class _Loader(yaml.SafeLoader):
@@ -89,13 +90,14 @@ GLOBAL_SPECS: tuple[ParamSpec, ...] = (
     _P("rotor.inertia_polar", float, 0.0044, "kg·m²", "polar moment of inertia I_p about Z_s",
        0.0, 1e5),
     _P("rotor.gravity", list, [0.0, -9.81, 0.0], "m/s²", "gravity vector in X_s Y_s Z_s",
-       length=3),
+       high=1e4, length=3),
     _P("rotor.eccentricity_a", float, 18e-6, "m", "mass-centre eccentricity μa (Eq 18)", -0.01,
        0.01),
     _P("rotor.eccentricity_b", float, 18e-6, "m", "mass-centre eccentricity μb (Eq 18)", -0.01,
        0.01),
     _P("rotor.static_force", list, [0.0, 0.0, 0.0, 0.0, 0.0], "N, N·m",
-       "constant load [Fx, Fy, Fz, Mx, My] at the mass centre (e.g. a belt pull)", length=5),
+       "constant load [Fx, Fy, Fz, Mx, My] at the mass centre (e.g. a belt pull)", high=1e9,
+       length=5),
     _P("rotor.cutting_nose_position", float, 0.2105, "m",
        "signed axial position of the cutting nose from the mass centre (where the cutting "
        "wrench acts)", -10.0, 10.0),
@@ -311,8 +313,8 @@ def _check(spec: ParamSpec, name: str, value: Any) -> Any:
         if not isinstance(value, (list, tuple)) or len(value) == 0:
             raise bad()
         if spec.length is None:  # list of names
-            if not all(isinstance(v, str) and v for v in value):
-                raise bad()
+            if not all(isinstance(v, str) and v and "." not in v for v in value):
+                raise bad("names are non-empty and have no '.'")
             if len(set(value)) != len(value):
                 raise bad("names repeat")
             return tuple(value)
@@ -322,6 +324,8 @@ def _check(spec: ParamSpec, name: str, value: Any) -> Any:
         vals = tuple(float(v) for v in value)
         if not all(math.isfinite(v) for v in vals):
             raise bad("not finite")
+        if spec.high is not None and max(abs(v) for v in vals) > spec.high:
+            raise bad(f"each within ±{spec.high:g}")
         return vals
     if isinstance(value, bool) or not isinstance(value, (int, float)):
         raise bad()
@@ -348,6 +352,10 @@ def validate_parameter(name: str, value: Any, bearing_names: Sequence[str]) -> A
         if len(parts) == 3 and parts[1] in bearing_names:
             spec = bearing_spec(parts[2])
     if spec is None:
+        parts = name.split(".")
+        if len(parts) == 3 and parts[0] == "bearings" and bearing_spec(parts[2]):
+            raise ConfigError(f"unknown parameter '{name}': '{parts[1]}' is not in "
+                              f"bearings.names {list(bearing_names)!r}")
         raise ConfigError(f"unknown parameter '{name}'")
     return _check(spec, name, value)
 
@@ -420,10 +428,11 @@ def _check_bearing(b: BearingConfig) -> None:
                           "(total curvature B > 0)")
     for groove in ("inner_groove_radius", "outer_groove_radius"):
         radius = getattr(b, groove)
-        if radius <= b.ball_diameter / 2:
-            raise ConfigError(f"parameter '{key}.{groove}' = {radius!r}: must exceed half the "
-                              f"ball diameter {b.ball_diameter!r} m (a groove tighter than the "
-                              "ball has no Hertz contact)")
+        if radius < MIN_CONFORMITY * b.ball_diameter:
+            raise ConfigError(f"parameter '{key}.{groove}' = {radius!r}: must be at least "
+                              f"{MIN_CONFORMITY}·D_b = {MIN_CONFORMITY * b.ball_diameter:.6g} m "
+                              "(groove conformity r/D_b; real bearings have 0.51-0.54, and a "
+                              "groove that hugs the ball has no Hertz point contact)")
     if b.pitch_diameter <= b.ball_diameter:
         raise ConfigError(f"parameter '{key}.pitch_diameter' = {b.pitch_diameter!r}: must "
                           f"exceed the ball diameter {b.ball_diameter!r} m")

@@ -46,6 +46,19 @@ def test_spindle_modes_table_and_operating_point_zero():
     assert "1010.236 B" in res.stdout and "1558.215 F" in res.stdout  # Table 9, damped (-0.25 %)
 
 
+def test_spindle_modes_undamped_gives_the_papers_condition():
+    """--undamped leaves D^cg out: the README's Table 9 figures (H of Section 3.3.2)."""
+    res = cli("spindle_modes", "--config", CONFIG / "grinding_spindle.yaml", "--operating-point",
+              "zero", "-p", "model.preload_equation:=paper", "--speed-rpm", "1000", "--undamped",
+              "--json")
+    assert res.returncode == 0, res.stderr
+    out = json.loads(res.stdout)
+    assert out["damped"] is False
+    assert np.allclose(out["modes"][0]["frequencies_hz"],
+                       [431.531, 1010.264, 1010.412, 1557.049, 1558.317], atol=6e-4)
+    assert np.allclose(out["modes"][0]["damping_ratios"], 0.0, atol=1e-12)
+
+
 def test_bearing_stiffness_json_acbb_7039():
     res = cli("bearing_stiffness", "--config", CONFIG / "acbb_7039.yaml",
               "--load", 500, 500, 2000, 1, 1, "--json")
@@ -101,7 +114,13 @@ def test_bearing_stiffness_table():
     ("bearing_stiffness", ["--config", "config/acbb_7039.yaml", "--bearing", "front",
                            "--load", "0", "0", "100", "0", "0"], "--bearing"),
     ("bearing_stiffness", ["--config", "config/acbb_7039.yaml", "--load", "0", "0", "-2000", "0",
-                           "0"], "bearing 'test' under load"),
+                           "0"], "F_z > 0"),
+    ("bearing_stiffness", ["--config", "config/acbb_7039.yaml", "--load", "0", "0", "1e160", "0",
+                           "0"], "argument --load"),
+    ("spindle_modes", ["-p", "rotor.static_force:=[0.0, 0.0, -500.0, 0.0, 0.0]"],
+     "the bearings carry at most their axial preload reaction 200 N toward -Z_s"),
+    ("spindle_modes", ["-p", "bearings.left.inner_groove_radius:=0.00397000001"],
+     "bearings.left.inner_groove_radius"),
     ("bearing_stiffness", ["--config", "config/acbb_7039.yaml", "--load", "0", "0", "1e9", "0",
                            "0"], "crushed"),
     ("spindle_demo", ["--duration", "soon"], "--duration"),

@@ -80,6 +80,9 @@ def render(result: dict, config_name: str) -> str:
     return "\n".join(lines)
 
 
+MAX_LOAD = 1e9  # N, N·m: far beyond any bearing, well inside floating point
+
+
 def _main(argv) -> int:
     args = build_parser().parse_args(argv)
     if args.config is None:
@@ -90,6 +93,9 @@ def _main(argv) -> int:
     if name not in names:
         raise UsageError(f"argument --bearing: no bearing named {name!r} (bearings.names is "
                          f"{names})")
+    if max(abs(v) for v in args.load) > MAX_LOAD:
+        raise UsageError(f"argument --load {' '.join(f'{v:g}' for v in args.load)}: each "
+                         f"component must be within ±{MAX_LOAD:g} (N, N·m)")
     bearing = Bearing(cfg.bearing(name), cfg.model)
     result = analyse(bearing, args.load, args.cage_angle_deg,
                      cfg.simulation.max_ball_deformation)

@@ -97,17 +97,24 @@ def time_model(cfg: SpindleConfig, duration: float, repeat: int) -> dict:
             "simulated_s": simulated, "first_call_s": first}
 
 
+class ProbeError(RuntimeError):
+    """The fresh interpreter that times the JIT warm-up failed."""
+
+
 def probe(cfg: SpindleConfig, cache_dir: str | None) -> dict:
     """Import and first-call times of a fresh interpreter; ``cache_dir`` replaces
     NUMBA_CACHE_DIR (None: inherited)."""
     env = dict(os.environ)
     if cache_dir is not None:
         env["NUMBA_CACHE_DIR"] = cache_dir
-    res = subprocess.run([sys.executable, "-c", PROBE], input=to_yaml(cfg), env=env,
-                         capture_output=True, text=True, timeout=PROBE_TIMEOUT_S)
+    try:
+        res = subprocess.run([sys.executable, "-c", PROBE], input=to_yaml(cfg), env=env,
+                             capture_output=True, text=True, timeout=PROBE_TIMEOUT_S)
+    except subprocess.TimeoutExpired:
+        raise ProbeError(f"warm-up probe: no answer in {PROBE_TIMEOUT_S} s") from None
     if res.returncode != 0:
         tail = res.stderr.strip().splitlines()[-1:] or ["no output"]
-        raise RuntimeError(f"warm-up probe failed: {tail[0]}")
+        raise ProbeError(f"warm-up probe failed: {tail[0]}")
     return json.loads(res.stdout)
 
 
@@ -194,7 +201,7 @@ def _main(argv) -> int:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    return run(PROG, lambda: _main(argv), errors=(EquilibriumError,))
+    return run(PROG, lambda: _main(argv), errors=(EquilibriumError, ProbeError))
 
 
 if __name__ == "__main__":

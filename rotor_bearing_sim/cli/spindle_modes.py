@@ -41,18 +41,22 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--operating-point", choices=("equilibrium", "zero"), default="equilibrium",
                    help="'equilibrium': static equilibrium under gravity and constant loads "
                         "(default); 'zero': q = 0, preload only (Tables 7-10)")
+    p.add_argument("--undamped", action="store_true",
+                   help="natural frequencies without D^cg (the H of Section 3.3.2, as the "
+                        "paper's Tables 8-10); default: with the configured ball damping")
     p.add_argument("--json", action="store_true", help="print JSON instead of tables")
     return p
 
 
 def analyse(cfg: SpindleConfig, speeds: Sequence[float], coupling: str,
-            operating_point: str) -> dict:
+            operating_point: str, damped: bool = True) -> dict:
     """Everything the CLI reports, as a JSON-ready dict (SI units; DOF order x, y, z, θx, θy).
-    Raises EquilibriumError if the static equilibrium does not exist."""
+    ``damped=False`` leaves D^cg out of the modes. Raises EquilibriumError if the static
+    equilibrium does not exist."""
     rotor = Rotor(cfg)
     q = static_equilibrium(rotor) if operating_point == "equilibrium" else np.zeros(5)
     state = rotor.evaluate(q)
-    modes = campbell(rotor, speeds, q, coupling=coupling)
+    modes = campbell(rotor, speeds, q, coupling=coupling, damped=damped)
     k, d = modes[0].stiffness_matrix, modes[0].damping_matrix
     axial, bounce, rock = eq68_frequencies(k, rotor.mass, rotor.inertia_diametral)
     return {
@@ -64,6 +68,7 @@ def analyse(cfg: SpindleConfig, speeds: Sequence[float], coupling: str,
                                      for i, b in enumerate(rotor.bearings)},
         },
         "coupling": coupling,
+        "damped": damped,
         "stiffness_matrix": k,
         "damping_matrix": d,
         "modes": [{"speed_rpm": m.speed_rpm, "frequencies_hz": m.frequencies_hz,
@@ -117,13 +122,13 @@ def render(result: dict, config_name: str) -> str:
                   format_matrix(result["damping_matrix"])]
     else:
         lines.append("damping matrix D^cg: zero (no bearing damping configured)")
-    lines += [f"natural frequencies (Hz; A axial, B backward, F forward whirl), "
-              f"coupling {result['coupling']}:",
+    lines += [f"natural frequencies ({'damped' if result['damped'] else 'undamped'}; Hz; "
+              f"A axial, B backward, F forward whirl), coupling {result['coupling']}:",
               f"  {'speed_rpm':>10}" + "".join(f"{'mode ' + str(i + 1):>13}" for i in range(5))]
     for m in result["modes"]:
         lines.append(f"  {m['speed_rpm']:10.1f}" + "".join(
             _mode_cell(f, k, w) for f, k, w in zip(m["frequencies_hz"], m["kinds"], m["whirl"])))
-    if damped:
+    if damped and result["damped"]:
         lines.append("damping ratios:")
         for m in result["modes"]:
             lines.append(f"  {m['speed_rpm']:10.1f}"
@@ -138,7 +143,8 @@ def _main(argv) -> int:
     args = build_parser().parse_args(argv)
     cfg = config_from_args(args)
     speeds = args.speed_rpm or [cfg.speed_rpm]
-    result = analyse(cfg, speeds, args.coupling or cfg.model.coupling, args.operating_point)
+    result = analyse(cfg, speeds, args.coupling or cfg.model.coupling, args.operating_point,
+                     not args.undamped)
     if args.json:
         print_json(result)
     else:

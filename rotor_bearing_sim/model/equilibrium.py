@@ -21,9 +21,10 @@ class EquilibriumError(RuntimeError):
 
 def _newton(residual: Callable[[np.ndarray], tuple[np.ndarray, np.ndarray, float]],
             x0: np.ndarray, weights: np.ndarray, k_ref: float, tol: float, max_deformation: float,
-            what: str, max_iter: int = 200) -> np.ndarray:
+            what: str, hint: str = "", max_iter: int = 200) -> np.ndarray:
     """Solve r(x) = 0; ``residual`` returns (r, J = ∂r/∂x, δ_max). ``weights`` scales the
-    residual's entries to force units, ``k_ref`` is a reference stiffness for damping steps."""
+    residual's entries to force units, ``k_ref`` is a reference stiffness for damping steps;
+    ``hint`` explains a failure to converge."""
     x = np.array(x0, dtype=float)
     r, jac, _ = residual(x)
     norm = np.linalg.norm(r * weights)
@@ -54,8 +55,19 @@ def _newton(residual: Callable[[np.ndarray], tuple[np.ndarray, np.ndarray, float
                                f"{dmax:.3g} m > {max_deformation:.3g} m)")
     if np.linalg.norm(r * weights) > tol:
         raise EquilibriumError(f"{what}: Newton did not converge (residual "
-                               f"{np.linalg.norm(r * weights):.3g} N)")
+                               f"{np.linalg.norm(r * weights):.3g} N){hint}")
     return x
+
+
+def _axial_hint(axial_load: float, axial_preload: float) -> str:
+    """Why the rotor may have no equilibrium: the contact angles of Eq 26 all face one way, so
+    the bearings carry axial load (N, mass centre) against their summed preload reaction
+    ``axial_preload`` (N) only up to that reaction, when every ball unloads."""
+    if axial_preload != 0.0 and -axial_load / axial_preload >= 1.0:
+        toward = "-Z_s" if axial_preload > 0.0 else "+Z_s"
+        return (f"; the bearings carry at most their axial preload reaction "
+                f"{abs(axial_preload):.6g} N toward {toward}, the load asks {abs(axial_load):.6g} N")
+    return ""
 
 
 def _weights(pitch_radius: float) -> np.ndarray:
@@ -77,7 +89,9 @@ def bearing_displacement(bearing: Bearing, load, cage_angle: float = 0.0,
     k_ref = bearing.config.ball_count * bearing.hertz_constant * 1e-3  # δ ≈ 1 µm
     tol = 1e-10 * (np.linalg.norm(target) + np.linalg.norm(bearing.preload_load()) + 1.0)
     return _newton(residual, np.zeros(5), _weights(rm), k_ref, tol, max_deformation,
-                   f"bearing '{bearing.name}' under load {target.tolist()}")
+                   f"bearing '{bearing.name}' under load {target.tolist()}",
+                   "; an angular contact bearing's load on its outer ring has F_z > 0"
+                   if bearing.free_contact_angle > 0.0 and target[2] <= 0.0 else "")
 
 
 def static_equilibrium(rotor: Rotor, extra_load=None, shaft_angle: float = 0.0) -> np.ndarray:
@@ -98,7 +112,8 @@ def static_equilibrium(rotor: Rotor, extra_load=None, shaft_angle: float = 0.0) 
     k_ref = sum(b.config.ball_count * b.hertz_constant for b in rotor.bearings) * 1e-3
     tol = 1e-10 * (np.linalg.norm(target) + 1.0)
     return _newton(residual, np.zeros(5), _weights(max(rm, span)), k_ref, tol,
-                   rotor.config.simulation.max_ball_deformation, "rotor static equilibrium")
+                   rotor.config.simulation.max_ball_deformation, "rotor static equilibrium",
+                   _axial_hint(target[2], float(rotor.preload_loads[:, 2].sum())))
 
 
 def quasi_linear_equilibrium(rotor: Rotor, q0=None, coupling: str = "full",
