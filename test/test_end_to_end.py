@@ -63,16 +63,26 @@ def test_recording_holds_every_sample(demo):
 
 
 def test_unbalance_line_at_its_amplitude(demo, capsys):
-    """The recorded y spectrum shows f_s at the amplitude of the same model run offline."""
+    """The recorded y spectrum shows f_s at the unbalance amplitude: that of a least-squares
+    sine fit of the recorded y at f_s (time domain, no spectrum code), and that of the same
+    model run offline."""
     out, _ = demo
     res = fft(capsys, out / "spindle.mcap", "--topic", "mass_center/pose", "--column", "y")
     top = res["peaks"][0]
+    f_s = 1000.0 / 60.0
     assert top["label"] == "f_s"
-    assert top["frequency_hz"] == pytest.approx(1000.0 / 60.0, abs=res["frequency_resolution_hz"])
+    assert top["frequency_hz"] == pytest.approx(f_s, abs=res["frequency_resolution_hz"])
+    pose = McapLog(str(out / "spindle.mcap")).array("mass_center/pose")
+    keep = pose.t >= SETTLE
+    t, y = pose.t[keep], pose.column("y")[keep]
+    basis = np.column_stack([np.cos(2 * np.pi * f_s * t), np.sin(2 * np.pi * f_s * t),
+                             np.ones_like(t)])
+    (c, s, _mean), *_ = np.linalg.lstsq(basis, y, rcond=None)
+    assert top["amplitude"] == pytest.approx(np.hypot(c, s), rel=0.01)
     sim = Simulator(load_config(overrides=OVERRIDES))
     ref = sim.run(int(DURATION * sim.sample_rate))
-    keep = ref.t >= SETTLE
-    f, a = spectra.amplitude_spectrum(ref.q[keep, 1], sim.sample_rate)
+    ref_keep = ref.t >= SETTLE
+    f, a = spectra.amplitude_spectrum(ref.q[ref_keep, 1], sim.sample_rate)
     ref_peak = spectra.find_peaks(f, a, max_peaks=1)[0]
     assert top["amplitude"] == pytest.approx(ref_peak.amplitude, rel=0.01)
 

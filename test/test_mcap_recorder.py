@@ -187,7 +187,7 @@ def plain(value):
 
 
 def decode_all(path: Path) -> dict:
-    """topic -> [(plain message, log_time, publish_time)] decoded by rosbags and mcap_ros2,
+    """topic -> [(plain message, log_time, publish_time, CDR bytes)] decoded by rosbags and mcap_ros2,
     after checking that both decode every message the same."""
     with AnyReader([path]) as reader:
         by_rosbags = {}
@@ -439,6 +439,34 @@ def test_split_by_duration_and_sim_time_log_times(probe, nodes, tmp_path):
         assert sim_start <= stats.message_start_time < sim_start + 2 * 10**9  # sim, not wall
         total += stats.message_count
     assert total == 100
+
+
+def test_sim_time_messages_before_the_first_clock_take_its_time(probe, nodes, tmp_path):
+    """With use_sim_time, a message that arrives before any /clock is held, then stamped with
+    the first clock time (not 0), and none is lost."""
+    topic = "/data"
+    pub = probe.publisher(Float64MultiArray, topic)
+    probe.subscribe(Float64MultiArray, topic)
+    clock_pub = probe.publisher(Clock, "/clock")
+    out = tmp_path / "early.mcap"
+    proc = nodes.start("mcap_recorder", "-p", f"output:={out}", "-p", f"topics:=['{topic}']",
+                      "-p", "use_sim_time:=true", log=tmp_path / "log.txt")
+    wait_matched([pub])
+    wait_until(lambda: clock_pub.get_subscription_count() >= 1, "the recorder's time source")
+    for i in range(3):
+        pub.publish(float_array(i))
+    assert pub.wait_for_all_acked(Duration(seconds=WAIT_S))
+    time.sleep(0.3)  # taken by the recorder while its clock still reads 0
+    sim_start = 500 * 10**9
+    clock_pub.publish(Clock(clock=Time(sec=500)))
+    assert clock_pub.wait_for_all_acked(Duration(seconds=WAIT_S))
+    time.sleep(0.3)
+    pub.publish(float_array(3))
+    assert pub.wait_for_all_acked(Duration(seconds=WAIT_S))
+    assert stop_node(proc) == 0
+    times = [log_time for _m, log_time, *_ in decode_all(out)[topic]]
+    assert len(times) == 4 and all(t >= sim_start for t in times), times
+    assert "holding messages until /clock starts" in (tmp_path / "log.txt").read_text()
 
 
 def test_pause_resume_split_services_and_all_topics(probe, nodes, tmp_path):

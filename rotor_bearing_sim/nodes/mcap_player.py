@@ -35,7 +35,8 @@ PARAMETERS = {
     "input": ("", "MCAP file, or a bag directory (split files, metadata.yaml)"),
     "rate": (1.0, "playback speed factor (2.0 = twice as fast)"),
     "loop": (False, "start again after the last message"),
-    "topics": ([ALL_TOPICS], "topics to play (recorded names); ['*'] = all"),
+    "topics": ([ALL_TOPICS], "topics to play, as recorded (absolute: 'a/b' means '/a/b', "
+                             "whatever the player's namespace); ['*'] = all"),
     "start_offset": (0.0, "skip this much of the recording's beginning, s"),
     "clock_frequency": (0.0, "publish /clock (recording time) at this rate, Hz; 0 = do not"),
     "wait_for_subscribers": (0, "before playing, wait until every topic has this many "

@@ -3,7 +3,8 @@
 
 Subscribes with ``raw=True`` (the CDR bytes are stored as received) and the QoS the publishers
 offer (reliable / transient-local when they all offer it). log_time = receive time on the node
-clock (sim time with ``use_sim_time``), publish_time = the DDS source timestamp.
+clock (sim time with ``use_sim_time``; messages that arrive before the first ``/clock`` are held
+and stamped with its time), publish_time = the DDS source timestamp.
 
     mcap_recorder --ros-args -p output:=run.mcap -p topics:="['*']" -p max_duration:=60.0
 
@@ -72,6 +73,8 @@ class McapRecorder(StoppableNode):
         self._recorded = {}
         self._skipped: set[str] = set()
         self._paused = False
+        #: with use_sim_time, messages received while the clock still reads 0 (no /clock yet)
+        self._before_clock: list[tuple[str, bytes, dict]] = []
         steady = Clock(clock_type=ClockType.STEADY_TIME)  # timers run whatever use_sim_time says
         self._discovery = self.create_timer(DISCOVERY_PERIOD_S, self._discover, clock=steady)
         self._flush = self.create_timer(p["flush_interval"], self._recording.flush, clock=steady)
@@ -158,9 +161,21 @@ class McapRecorder(StoppableNode):
                 self._record(topic, *taken)
 
     def _record(self, topic: str, data: bytes, info: dict) -> None:
-        if not self._paused:
-            self._recording.write(topic, self.get_clock().now().nanoseconds,
-                                  info["source_timestamp"], data)
+        if self._paused:
+            return
+        now = self.get_clock().now().nanoseconds
+        if now == 0:  # sim time before the first /clock: hold, to stamp with its time
+            if not self._before_clock:
+                self.get_logger().info("use_sim_time: holding messages until /clock starts")
+            self._before_clock.append((topic, data, info))
+            return
+        self._write_held(now)
+        self._recording.write(topic, now, info["source_timestamp"], data)
+
+    def _write_held(self, log_time_ns: int) -> None:
+        for topic, data, info in self._before_clock:
+            self._recording.write(topic, log_time_ns, info["source_timestamp"], data)
+        self._before_clock.clear()
 
     def _on_pause(self, _request, response):
         response.success, response.message = True, ("already paused" if self._paused
@@ -186,6 +201,7 @@ class McapRecorder(StoppableNode):
         self._flush.cancel()
 
     def close(self) -> None:
+        self._write_held(self.get_clock().now().nanoseconds)  # 0 if /clock never started
         self._recording.close()
         counts = self._recording.received
         paths = self._recording.paths

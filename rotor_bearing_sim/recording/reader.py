@@ -17,6 +17,7 @@ from mcap.records import Channel, Message, Schema
 from mcap.stream_reader import StreamReader
 
 from .ros2_mcap import QOS_KEY, Qos, parse_qos_profiles
+from .writer import split_files
 
 
 @dataclass(frozen=True)
@@ -27,13 +28,14 @@ class RecordedTopic:
 
 
 def recording_files(path: str | Path) -> list[Path]:
-    """The MCAP files of a recording: the file itself, or a bag directory's files (from its
-    ``metadata.yaml``, else every ``*.mcap`` by split number)."""
+    """The MCAP files of a recording: the file itself and its split continuations
+    ``<stem>_1.mcap``, ``<stem>_2.mcap``, ... (as the recorder names them), or a bag directory's
+    files (from its ``metadata.yaml``, else every ``*.mcap`` by split number)."""
     path = Path(path)
     if not path.is_dir():
         if not path.is_file():
             raise FileNotFoundError(f"{path}: no such file or directory")
-        return [path]
+        return [path, *split_files(path)]
     meta = path / "metadata.yaml"
     if meta.is_file():
         info = (yaml.safe_load(meta.read_text()) or {}).get("rosbag2_bagfile_information", {})

@@ -2,11 +2,13 @@
 and a recording that splits into numbered files (:class:`Recording`).
 
 Output naming: a path ending in ``.mcap`` is a file (splits continue as ``<stem>_1.mcap``,
-``<stem>_2.mcap``, ...); any other path is a rosbag2 bag directory ``<dir>/<name>_0.mcap``,
-``<name>_1.mcap``, ... with ``metadata.yaml`` (rewritten at each split and at the end).
+``<stem>_2.mcap``, ..., skipping numbers whose file exists); any other path is a rosbag2 bag
+directory ``<dir>/<name>_0.mcap``, ``<name>_1.mcap``, ... with ``metadata.yaml`` (rewritten at
+each split and at the end).
 """
 from __future__ import annotations
 
+import glob
 import os
 import tempfile
 from dataclasses import dataclass
@@ -15,7 +17,7 @@ from pathlib import Path
 from typing import BinaryIO
 
 from mcap.data_stream import RecordBuilder
-from mcap.records import ChunkIndex
+from mcap.records import Channel, ChunkIndex, Schema
 from mcap.writer import CompressionType, Writer
 
 from . import ros2_mcap as fmt
@@ -34,6 +36,22 @@ def default_output(now: datetime | None = None) -> str:
     """``./spindle_<UTC time>.mcap``."""
     now = now or datetime.now(timezone.utc)
     return f"spindle_{now.astimezone(timezone.utc):%Y%m%dT%H%M%SZ}.mcap"
+
+
+def split_files(path: Path) -> list[Path]:
+    """The existing split continuations ``<stem>_<n>.mcap`` of an output file, by n."""
+    found = []
+    for p in path.parent.glob(f"{glob.escape(path.stem)}_*.mcap"):
+        number = p.stem[len(path.stem) + 1:]
+        if number.isdigit():
+            found.append((int(number), p))
+    return [p for _n, p in sorted(found)]
+
+
+def _record_size(record) -> int:
+    builder = RecordBuilder()
+    record.write(builder)
+    return builder.count
 
 
 class _SpilledChunkIndexes:
@@ -72,7 +90,8 @@ class Ros2McapFile:
     and hands everything to the OS, so a reader sees every message written before it even if
     the process dies afterwards."""
 
-    def __init__(self, path: Path, compression: str = "zstd", chunk_size: int = 1 << 20):
+    def __init__(self, path: Path, compression: str = "zstd", chunk_size: int = 1 << 20,
+                 compression_ratio: float | None = None):
         self.path = path
         self._stream: BinaryIO = open(path, "xb")  # never overwrite a recording
         self._writer = Writer(self._stream, chunk_size=chunk_size,
@@ -84,7 +103,10 @@ class Ros2McapFile:
         self._schemas: dict[str, int] = {}
         self._sequence: dict[int, int] = {}
         self._written = self._stream.tell()
-        self._pending = 0  # bytes of the chunk in progress (uncompressed, estimated)
+        self._pending = 0  # bytes of the records in the chunk in progress (uncompressed)
+        self._chunked = [0, 0]  # chunks written so far: bytes on disk, bytes of their records
+        #: bytes on disk per uncompressed byte of the chunks so far (None: not known yet)
+        self.compression_ratio = 1.0 if compression == "none" else compression_ratio
         self.closed = False
 
     def add_channel(self, topic: TopicStats) -> int:
@@ -93,10 +115,15 @@ class Ros2McapFile:
             encoding, text = fmt.message_definition(topic.type)
             schema_id = self._writer.register_schema(topic.type, encoding, text.encode())
             self._schemas[topic.type] = schema_id
-        channel_id = self._writer.register_channel(
-            topic.name, fmt.MESSAGE_ENCODING, schema_id,
-            {fmt.QOS_KEY: fmt.qos_profiles_yaml(topic.offered_qos),
-             fmt.TYPE_HASH_KEY: topic.type_hash})
+            self._pending += _record_size(Schema(id=schema_id, name=topic.type, encoding=encoding,
+                                                 data=text.encode()))
+        metadata = {fmt.QOS_KEY: fmt.qos_profiles_yaml(topic.offered_qos),
+                    fmt.TYPE_HASH_KEY: topic.type_hash}
+        channel_id = self._writer.register_channel(topic.name, fmt.MESSAGE_ENCODING, schema_id,
+                                                   metadata)
+        self._pending += _record_size(Channel(id=channel_id, topic=topic.name,
+                                              message_encoding=fmt.MESSAGE_ENCODING,
+                                              metadata=metadata, schema_id=schema_id))
         self._sequence[channel_id] = 0
         return channel_id
 
@@ -104,20 +131,28 @@ class Ros2McapFile:
         seq = self._sequence[channel_id]
         self._sequence[channel_id] = seq + 1
         self._writer.add_message(channel_id, log_time_ns, data, publish_time_ns, seq)
+        self._pending += len(data) + _MESSAGE_RECORD_OVERHEAD
+        if self._stream.tell() != self._written:  # the writer has just ended a chunk
+            self._chunk_written()
+
+    def _chunk_written(self) -> None:
         written = self._stream.tell()
-        if written != self._written:  # the writer has just ended a chunk
-            self._written, self._pending = written, 0
-        else:
-            self._pending += len(data) + _MESSAGE_RECORD_OVERHEAD
+        if self._pending:
+            self._chunked[0] += written - self._written
+            self._chunked[1] += self._pending
+            self.compression_ratio = self._chunked[0] / self._chunked[1]
+        self._written, self._pending = written, 0
 
     def flush(self) -> None:
         self._writer.flush()
-        self._written, self._pending = self._stream.tell(), 0
+        self._chunk_written()
 
     @property
     def size(self) -> int:
-        """Bytes in the file so far, the chunk in progress counted uncompressed."""
-        return self._written + self._pending
+        """Bytes in the file so far, the chunk in progress estimated at the compression ratio of
+        the chunks before it (while none is known: not counted, the bytes on disk as rosbag2
+        counts them)."""
+        return self._written + round(self._pending * (self.compression_ratio or 0.0))
 
     def close(self, serialized_metadata: str) -> None:
         """The ``rosbag2`` metadata record, the summary, the footer."""
@@ -156,8 +191,9 @@ class Recording:
                 raise FileExistsError(f"{out} exists and is not an empty directory")
             out.mkdir(parents=True, exist_ok=True)
         else:
-            if out.exists():
-                raise FileExistsError(f"{out} exists")
+            taken = [p for p in [out, *split_files(out)] if p.exists()]
+            if taken:
+                raise FileExistsError(f"{taken[0]} exists")
             out.parent.mkdir(parents=True, exist_ok=True)
         self._out = out
         self._compression = compression
@@ -169,23 +205,29 @@ class Recording:
         self._file_topics: dict[str, int] = {}  # topic -> messages in the current file
         self._file: Ros2McapFile | None = None
         self._file_start_ns: int | None = None
+        self._skipped = 0  # split numbers taken by files that were there before
         self._open_next()
 
     # --- files ----------------------------------------------------------------------------------
     @property
     def paths(self) -> list[Path]:
-        return [self._path(i) for i in range(len(self.files))]
+        folder = self._out if self.directory_mode else self._out.parent
+        return [folder / f.path for f in self.files]
 
     def _path(self, index: int) -> Path:
         if self.directory_mode:
             return self._out / f"{self._out.name}_{index}.mcap"
         if index == 0:
             return self._out
-        return self._out.with_name(f"{self._out.stem}_{index}.mcap")
+        return self._out.with_name(f"{self._out.stem}_{index + self._skipped}.mcap")
 
     def _open_next(self) -> None:
         path = self._path(len(self.files))
-        self._file = Ros2McapFile(path, self._compression, self._chunk_size)
+        while not self.directory_mode and self.files and path.exists():  # made since the start
+            self._skipped += 1
+            path = self._path(len(self.files))
+        ratio = self._file.compression_ratio if self._file else None
+        self._file = Ros2McapFile(path, self._compression, self._chunk_size, ratio)
         self.files.append(FileStats(path.name))
         self._file_topics = {}
         self._file_start_ns = None

@@ -1,0 +1,81 @@
+"""The ROS-free recording writer and reader: split files sized by what is on disk (compressed),
+split names that never overwrite a file, and a split series read back as one recording."""
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from rotor_bearing_sim.recording.reader import RecordingReader, recording_files
+from rotor_bearing_sim.recording.ros2_mcap import Qos
+from rotor_bearing_sim.recording.writer import Recording
+
+TOPIC, TYPE = "/mass_center/pose", "std_msgs/msg/Float64MultiArray"
+OFFERED = (Qos(),)
+LIMIT = 65536  # max_file_size, bytes
+SUMMARY = 8192  # allowance for the summary, the metadata record and the footer, bytes
+
+
+def payloads(n: int, rows: int = 20) -> list[bytes]:
+    """Twin-like rows (t and five smooth signals), quantised to 2^-40 so that they compress."""
+    out = []
+    for i in range(n):
+        t = (i * rows + np.arange(rows)) / 25600.0
+        block = np.column_stack([t] + [1e-6 * np.sin(2 * np.pi * f * t) for f in (16.7, 233, 466,
+                                                                                   1010, 1557)])
+        out.append((np.round(block * 2.0**40) / 2.0**40).tobytes())
+    return out
+
+
+def record(path, messages, **kw) -> Recording:
+    rec = Recording(path, **kw)
+    rec.add_topic(TOPIC, TYPE, OFFERED, "")
+    for i, data in enumerate(messages):
+        rec.write(TOPIC, 10**9 + i * 10**7, 10**9 + i * 10**7, data)
+    rec.close()
+    return rec
+
+
+@pytest.mark.parametrize("compression", ["zstd", "lz4"])
+@pytest.mark.parametrize("chunk_size", [8192, 262144])
+def test_compressed_files_split_at_max_file_size_on_disk(tmp_path, compression, chunk_size):
+    """Every file but the last reaches max_file_size on disk and passes it by less than one
+    chunk: the chunk in progress counts at its compressed size, not its raw size."""
+    messages = payloads(1500)
+    rec = record(tmp_path / "run.mcap", messages, compression=compression,
+                 chunk_size=chunk_size, max_file_size=LIMIT)
+    sizes = [p.stat().st_size for p in rec.paths]
+    assert len(sizes) >= 3
+    assert sum(sizes) < 0.8 * sum(len(m) for m in messages)  # the data did compress
+    for size in sizes[:-1]:
+        assert 0.9 * LIMIT <= size <= LIMIT + chunk_size + SUMMARY, sizes
+
+
+def test_split_skips_names_taken_and_refuses_an_old_series(tmp_path):
+    out = tmp_path / "run.mcap"
+    rec = Recording(out, compression="none", chunk_size=4096)
+    rec.add_topic(TOPIC, TYPE, OFFERED, "")
+    rec.write(TOPIC, 1, 1, b"first")
+    (tmp_path / "run_1.mcap").write_bytes(b"someone else's file")
+    assert rec.split(2) == tmp_path / "run_2.mcap"  # not an error in the middle of a recording
+    rec.write(TOPIC, 3, 3, b"second")
+    rec.close()
+    assert (tmp_path / "run_1.mcap").read_bytes() == b"someone else's file"
+    assert rec.paths == [out, tmp_path / "run_2.mcap"]
+    (tmp_path / "old.mcap").touch()
+    with pytest.raises(FileExistsError, match="old.mcap exists"):
+        Recording(tmp_path / "old.mcap")
+    (tmp_path / "old.mcap").unlink()
+    (tmp_path / "old_3.mcap").touch()  # a split of an earlier recording
+    with pytest.raises(FileExistsError, match="old_3.mcap exists"):
+        Recording(tmp_path / "old.mcap")
+
+
+def test_a_split_series_reads_as_one_recording_from_its_first_file(tmp_path):
+    messages = payloads(600)
+    rec = record(tmp_path / "run.mcap", messages, compression="zstd", chunk_size=8192,
+                 max_file_size=LIMIT)
+    assert len(rec.paths) >= 3
+    (tmp_path / "run_other.mcap").touch()  # not a split number: not part of the series
+    assert recording_files(tmp_path / "run.mcap") == rec.paths
+    read = [data for _t, _topic, data in RecordingReader(tmp_path / "run.mcap").messages()]
+    assert read == messages
