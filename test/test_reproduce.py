@@ -149,6 +149,41 @@ def test_campbell_whirl():
     assert cd.q[1] < 0.0  # the operating point sags under gravity
 
 
+def test_critical_speeds_where_a_line_meets_a_mode():
+    speeds = np.array([0.0, 5000.0, 10000.0])
+    freqs = np.array([[100.0, 200.0, 300.0, 400.0, 500.0]] * 3)
+    cd = studies.CampbellDiagram(speeds, freqs, np.zeros((3, 5)), np.full((3, 5), "lateral"),
+                                 np.full((3, 5), ""), np.zeros(5), "full")
+    got = studies.critical_speeds(cd, 1.0 / 60.0)  # 1× f_s reaches 166.7 Hz at 10 000 rpm
+    assert [m for _rpm, m in got] == [0] and got[0][0] == pytest.approx(6000.0)
+    assert studies.critical_speeds(cd, 0.001) == []
+
+
+def test_fig12_axial_frequency_under_the_cutting_force():
+    """f^a of Fig 12(b): the axial mode about the equilibrium under 50 N at the nose (Nb = 5,
+    70 N preload, 300 rpm), within 2 % of the paper's 279.84 Hz."""
+    cfg = spindle_reproduce.response_config(5, belt=False)
+    modes = studies.loaded_modes(cfg, spindle_reproduce.CUTTING_FORCE)
+    assert modes.kinds[0] == "axial"
+    assert modes.frequencies_hz[0] == pytest.approx(spindle_reproduce.FIG12_AXIAL, rel=0.02)
+    unloaded = studies.loaded_modes(cfg, [0.0] * 5)
+    assert modes.frequencies_hz[0] != pytest.approx(unloaded.frequencies_hz[0], rel=1e-4)
+
+
+def test_fig7_unbalance_response_lines(tmp_path):
+    """Fig 7 / Table 5: the SKF 6002 rotor's y spectrum has all nine Table 5 lines visible and
+    f_s dominant; its amplitude is the report's known mismatch (58.5 nm against the paper's
+    35 nm: the configuration Table 4 leaves open), held here within a factor of two."""
+    sec = spindle_reproduce.item_fig7(str(tmp_path), spindle_reproduce.Progress(1))
+    checks = {what: (ours, agrees) for what, _paper, ours, agrees in sec.checks}
+    assert checks["Table 5 lines visible"] == ("9 of 9", True)
+    dominant = checks["Fig 7 dominant line"][0]
+    assert dominant.startswith("f_s, ")
+    amplitude_nm = float(dominant.split(", ")[1].split(" nm")[0])
+    assert 0.5 * 35.0 <= amplitude_nm <= 2.0 * 35.0
+    assert (tmp_path / "fig7.png").stat().st_size > 10000
+
+
 def test_only_tables_writes_the_report(tmp_path, capsys):
     out = tmp_path / "report"
     assert spindle_reproduce.main(["--out", str(out), "--only", "tables"]) == 0

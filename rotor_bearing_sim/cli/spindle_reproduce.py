@@ -25,7 +25,7 @@ import numpy as np
 from .. import plots
 from ..config import DOF_NAMES, SpindleConfig, load_config, shipped_config
 from ..logs import element_unit
-from ..model import EquilibriumError, Rotor, modal_analysis, static_equilibrium
+from ..model import EquilibriumError, Rotor, modal_analysis
 from ..model import studies
 from ..model.dynamics import DivergenceError, Simulator
 from ..model.rotor import shaft_speed
@@ -755,10 +755,8 @@ def item_figs12_13(out: str, progress: Progress) -> Section:
         progress.step(f"Nb = {nb}: {SETTLE + RECORD:g} s with the cutting force")
         r = studies.time_varying_stiffness(cfg, SETTLE + RECORD, wrench=CUTTING_FORCE,
                                            matrix_rate=MATRIX_RATE)
-        rotor = Rotor(cfg)
-        q_cut = static_equilibrium(rotor, rotor.wrench_load(CUTTING_FORCE))
-        f_axial = float(modal_analysis(rotor, cfg.speed_rpm, q_cut).frequencies_hz[0])
-        f_axial0 = float(modal_analysis(rotor, 0.0).frequencies_hz[0])
+        f_axial = float(studies.loaded_modes(cfg, CUTTING_FORCE).frequencies_hz[0])
+        f_axial0 = float(modal_analysis(Rotor(cfg), 0.0).frequencies_hz[0])
         k_lines = _response_lines(cfg)
         z_lines = {n: k_lines[n] for n in ("f_s", "f_o", "2f_o")} | {"f_n1": f_axial}
         fz, az = amplitude_spectrum(r.qdd[:, 2], r.sample_rate)
@@ -840,15 +838,6 @@ CAMPBELL_SPEEDS = np.linspace(0.0, 30000.0, 121)
 CAMPBELL_TABLE_SPEEDS = (0.0, 1000.0, 10000.0, 20000.0, 30000.0)
 
 
-def _crossings(speeds, line_hz, mode_hz):
-    """Speeds (rpm) where a line f(rpm) meets a mode's frequency (linear interpolation)."""
-    d = line_hz - mode_hz
-    out = []
-    for k in np.flatnonzero(np.sign(d[:-1]) * np.sign(d[1:]) < 0):
-        out.append(speeds[k] - d[k] * (speeds[k + 1] - speeds[k]) / (d[k + 1] - d[k]))
-    return out
-
-
 def item_campbell(out: str, progress: Progress) -> Section:
     sec = Section("Campbell diagram of the default spindle")
     cfg = grinding_spindle()
@@ -880,12 +869,11 @@ def item_campbell(out: str, progress: Progress) -> Section:
             for m in np.flatnonzero(cd.kinds[k] != "axial")[::2])
         for k in range(1, CAMPBELL_SPEEDS.size))
     cross = []
-    for name, line in (("1× f_s", f_s), ("f_o", f_o)):
-        for m in range(5):
-            for rpm in _crossings(CAMPBELL_SPEEDS, line, cd.frequencies_hz[:, m]):
-                k = int(np.argmin(np.abs(CAMPBELL_SPEEDS - rpm)))
-                tag = "axial" if cd.kinds[k][m] == "axial" else cd.whirl[k][m]
-                cross.append(f"{name} meets mode {m + 1} ({tag}) at {rpm:.0f} rpm")
+    for name, hz_per_rpm in (("1× f_s", 1.0 / 60.0), ("f_o", kin.bpfo)):
+        for rpm, m in studies.critical_speeds(cd, hz_per_rpm):
+            k = int(np.argmin(np.abs(CAMPBELL_SPEEDS - rpm)))
+            tag = "axial" if cd.kinds[k][m] == "axial" else cd.whirl[k][m]
+            cross.append(f"{name} meets mode {m + 1} ({tag}) at {rpm:.0f} rpm")
     sec.body += [f"Each lateral pair is backward below forward at every speed > 0: "
                  f"{'yes' if ordered else 'no'}. Crossings (excitation lines vs modes): "
                  + ("; ".join(cross) if cross else "none") + ".", "",

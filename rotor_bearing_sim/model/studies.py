@@ -3,7 +3,9 @@ frozen dataclasses of arrays out, SI units (Hz, N, m, rad, s).
 
 - :func:`paper_tables`: the modal tables at the preload-only state q = 0 (Tables 8–10).
 - :func:`preload_sweep`: axial, bounce and rock frequencies vs axial preload (Fig 8).
-- :func:`campbell_diagram`: natural frequencies and whirl vs speed.
+- :func:`campbell_diagram`: natural frequencies and whirl vs speed; :func:`critical_speeds`
+  where an excitation line (1× f_s, f_o, ...) meets a mode.
+- :func:`loaded_modes`: the modes about the static equilibrium under a cutting wrench (Fig 12).
 - :func:`bearing_force_over_revolution`: one bearing's load at a fixed displacement while the
   shaft turns once (Fig 6, Section 3.2); :func:`signal_period` measures its period.
 - :func:`time_varying_stiffness`: a simulated response with the K^cg of Eq 54 along it
@@ -182,6 +184,31 @@ def campbell_diagram(config: SpindleConfig, speeds_rpm: Sequence[float],
                            np.array([m.damping_ratios for m in modes]),
                            np.array([m.kinds for m in modes]),
                            np.array([m.whirl for m in modes]), q, coupling)
+
+
+def critical_speeds(diagram: CampbellDiagram, hz_per_rpm: float) -> list[tuple[float, int]]:
+    """Where the excitation line f = ``hz_per_rpm`` · rpm (1/60 for 1× f_s; the BPFO per rpm
+    for f_o) meets a mode of ``diagram``: (speed rpm, mode index 0–4), by linear
+    interpolation between its speeds, in order of mode then speed."""
+    speeds = diagram.speeds_rpm
+    out = []
+    for m in range(diagram.frequencies_hz.shape[1]):
+        d = hz_per_rpm * speeds - diagram.frequencies_hz[:, m]
+        for k in np.flatnonzero(np.sign(d[:-1]) * np.sign(d[1:]) < 0):
+            out.append((float(speeds[k] - d[k] * (speeds[k + 1] - speeds[k]) / (d[k + 1] - d[k])),
+                        m))
+    return out
+
+
+def loaded_modes(config: SpindleConfig, wrench, speed_rpm: float | None = None
+                 ) -> ModalResults:
+    """Modes at ``speed_rpm`` (default: the configured speed) about the static equilibrium
+    under gravity, ``rotor.static_force`` and ``wrench`` [Fx, Fy, Fz, Mx, My] (N, N·m) at the
+    cutting nose, with the configured coupling. Raises EquilibriumError."""
+    rotor = Rotor(config)
+    q = static_equilibrium(rotor, rotor.wrench_load(wrench))
+    return modal_analysis(rotor, config.speed_rpm if speed_rpm is None else speed_rpm, q,
+                          coupling=config.model.coupling)
 
 
 # --- one bearing over one revolution (Fig 6) -------------------------------------------------
