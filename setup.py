@@ -7,9 +7,9 @@ from setuptools import find_packages, setup
 PACKAGE = "rotor_bearing_sim"
 
 EXECUTABLES = {
-    "spindle_sim": "rotor_bearing_sim.nodes.spindle_sim:main",
-    "mcap_recorder": "rotor_bearing_sim.nodes.mcap_recorder:main",
-    "mcap_player": "rotor_bearing_sim.nodes.mcap_player:main",
+    "spindle_sim": "rotor_bearing_sim.nodes.entry:spindle_sim",
+    "mcap_recorder": "rotor_bearing_sim.nodes.entry:mcap_recorder",
+    "mcap_player": "rotor_bearing_sim.nodes.entry:mcap_player",
     "spindle_modes": "rotor_bearing_sim.cli.spindle_modes:main",
     "bearing_stiffness": "rotor_bearing_sim.cli.bearing_stiffness:main",
     "spindle_simulate": "rotor_bearing_sim.cli.spindle_simulate:main",

@@ -4,7 +4,9 @@ from PyPI: start the two console scripts by hand otherwise, see the README)::
     ros2 launch rotor_bearing_sim spindle_twin.launch.py [params_file:=FILE] [output:=run.mcap]
 
 Both nodes read ``params_file`` (its ``spindle_sim:`` and ``mcap_recorder:`` sections, or
-``/**``); the default is the shipped grinding spindle. The recorder records the twin's topics.
+``/**``); the default is the shipped grinding spindle. The recorder records the twin's topics;
+the twin holds its time at 0 until the recorder subscribes (``wait_for_subscribers: 1``), so the
+recording starts at t = 0.
 """
 import os
 
@@ -26,7 +28,7 @@ def generate_launch_description():
             "output", default_value="",
             description="MCAP file or directory of the recording ('' = ./spindle_<UTC time>.mcap)"),
         Node(package="rotor_bearing_sim", executable="spindle_sim", name="spindle_sim",
-             parameters=[params], output="screen"),
+             parameters=[params, {"wait_for_subscribers": 1}], output="screen"),
         Node(package="rotor_bearing_sim", executable="mcap_recorder", name="mcap_recorder",
              parameters=[params, {"output": LaunchConfiguration("output")}], output="screen"),
     ])

@@ -40,7 +40,7 @@ _Loader.add_implicit_resolver(
     list("-+0123456789."))
 
 
-def _load_yaml(stream):
+def load_yaml(stream):
     return yaml.load(stream, Loader=_Loader)  # noqa: S506 - a SafeLoader subclass
 
 
@@ -128,7 +128,8 @@ GLOBAL_SPECS: tuple[ParamSpec, ...] = (
     _P("max_cutting_force", float, 1e4, "N", "a cutting_force message with a larger force "
        "magnitude is rejected", 0.0, 1e9, low_open=True, read_only=False),
     _P("max_cutting_moment", float, 1e3, "N·m", "a cutting_force message with a larger moment "
-       "magnitude is rejected", 0.0, 1e9, low_open=True, read_only=False),
+       "magnitude about X_s, Y_s is rejected (torque.z, about the spin axis, is ignored)", 0.0,
+       1e9, low_open=True, read_only=False),
     _P("stiffness_decimation", int, 8, "", "K^cg of every n-th sample on stiffness/samples "
        "(8: 3.2 kHz at 25.6 kHz, Nyquist far above f_o); 0 = topic off", 0, 1000000),
     _P("max_duration", float, 0.0, "s", "simulated seconds after which the node exits with "
@@ -462,7 +463,7 @@ def read_params_file(path: str | os.PathLike, node_name: str = NODE_NAME) -> dic
     """The flat parameters of ``node_name`` (or the ``/**`` wildcard) in a ROS 2 params file."""
     try:
         with open(path, encoding="utf-8") as f:
-            doc = _load_yaml(f)
+            doc = load_yaml(f)
     except OSError as e:
         raise ConfigError(f"cannot read parameters file '{path}': {e.strerror}") from None
     except yaml.YAMLError as e:
@@ -491,7 +492,7 @@ def parse_override(text: str) -> tuple[str, Any]:
         raise ConfigError(f"parameter override '{text}': expected NAME:=VALUE")
     name, raw = text.split(":=", 1)
     try:
-        value = _load_yaml(raw) if raw.strip() else raw
+        value = load_yaml(raw) if raw.strip() else raw
     except yaml.YAMLError:
         value = raw
     return name.strip(), value
@@ -545,7 +546,7 @@ def to_yaml(cfg: SpindleConfig, node_name: str = NODE_NAME) -> str:
 def config_from_yaml(text: str, node_name: str = NODE_NAME) -> SpindleConfig:
     """Inverse of :func:`to_yaml` (e.g. a recorded ``spindle_config`` message)."""
     try:
-        doc = _load_yaml(text)
+        doc = load_yaml(text)
     except yaml.YAMLError as e:
         raise ConfigError(f"configuration text is not valid YAML: {e}") from None
     return parse_parameters(params_from_document(doc, "configuration text", node_name))

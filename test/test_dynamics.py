@@ -255,9 +255,12 @@ def test_divergence_guard_stops_with_the_time_and_reset_recovers():
     assert f"t = {err.time:.6f} s" in str(err) and "max_ball_deformation" in str(err)
     assert sim.time == err.time
     sim.wrench = np.zeros(5)
+    completed = sim.sample_index
+    assert err.samples.t.size == completed - 10
     sim.reset()
-    s = sim.run(256)
-    assert s.t[0] == err.time and np.all(np.isfinite(s.q))
+    s = sim.run(256)  # on the output grid again: the next sample's time
+    assert s.t[0] == pytest.approx(completed / sim.sample_rate, rel=1e-12)
+    assert s.t[0] >= err.time and np.all(np.isfinite(s.q))
     assert np.abs(s.q - sim.equilibrium).max() < 1e-7  # about the equilibrium again
 
 

@@ -329,6 +329,22 @@ def test_invalid_wrenches_are_rejected_and_the_last_valid_one_kept():
         np.testing.assert_array_equal(g.twin._sim.wrench, [100.0, 0, 0, 0, 0])
         t = g.latest_t()
         g.wait_for_time(t + 0.1)  # still stepping
+        g.publish_wrench(50.0, 0.0, 0.0, 0.0, 0.0, 5e3)  # torque.z: ignored, not over the limit
+        wait_until(lambda: np.allclose(g.twin._sim.wrench, [50.0, 0, 0, 0, 0]), "wrench")
+        assert g.diagnostics()[1].get("rejected_inputs") == "4"
+
+
+def test_falling_behind_says_warn_without_a_gap():
+    """A factor the machine cannot reach: diagnostics WARN with the achieved factor; the
+    samples still come without a gap."""
+    with Graph({"real_time_factor": 500.0}) as g:
+        wait_until(lambda: g.level() == DiagnosticStatus.WARN
+                   and "falling behind" in g.diagnostics()[0].message, "WARN: falling behind")
+        status, values = g.diagnostics()
+        assert "of 500× requested" in status.message
+        assert 0.0 < float(values["achieved_real_time_factor"]) < 0.95 * 500.0
+        _, rows = g.rows("mass_center/pose")
+        np.testing.assert_allclose(np.diff(rows[:, 0]), 1.0 / FS, rtol=1e-6)
 
 
 def test_parameters_rejected_with_a_reason_and_applied_at_runtime():
@@ -416,7 +432,36 @@ def test_max_duration_ends_with_status_0(procs):
     assert "published 12800 samples up to t = 0.500000 s" in err
 
 
+def test_params_file_typo_fails_but_a_shared_section_is_tolerated(tmp_path):
+    """An unknown name in the node's own section is an error; in a /** section (shared by
+    every node of a launch) it is ignored with a warning."""
+    typo = tmp_path / "typo.yaml"
+    typo.write_text("spindle_sim:\n  ros__parameters:\n    speed_rmp: 3000.0\n")
+    res = subprocess.run([str(BIN / "spindle_sim"), "--ros-args", "--params-file", str(typo)],
+                         capture_output=True, text=True, timeout=WAIT_S)
+    assert res.returncode == 2 and "unknown parameter 'speed_rmp'" in res.stderr, res.stderr
+    shared = tmp_path / "shared.yaml"
+    shared.write_text("/**:\n  ros__parameters:\n    output: run.mcap\n"
+                      "spindle_sim:\n  ros__parameters:\n    max_duration: 0.05\n"
+                      "    real_time_factor: 0.0\n")
+    res = subprocess.run([str(BIN / "spindle_sim"), "--ros-args", "--params-file", str(shared)],
+                         capture_output=True, text=True, timeout=WAIT_S)
+    assert res.returncode == 0, res.stderr
+    assert "ignoring unknown parameter 'output'" in res.stderr
+
+
+def test_signal_during_start_up_exits_cleanly():
+    """SIGTERM while the node is still importing and compiling: status 0, no traceback."""
+    proc = start_twin()
+    time.sleep(0.3)
+    proc.send_signal(signal.SIGTERM)
+    _, err = proc.communicate(timeout=WAIT_S)
+    assert proc.returncode == 0 and "Traceback" not in err, err
+
+
 @pytest.mark.parametrize("args, words", [
+    (["-p", "speed_rmp:=3000.0"], "unknown parameter 'speed_rmp'"),
+    (["-p", "bearings.front.preload:=50.0"], "'front' is not in bearings.names"),
     (["-p", "bearings.left.ball_count:=2"], "'bearings.left.ball_count' = 2"),
     (["-p", "real_time_factor:=fast"], "'real_time_factor' = 'fast'"),
     (["--params-file", "/nonexistent/spindle.yaml"], "'/nonexistent/spindle.yaml'"),

@@ -431,7 +431,11 @@ class Simulator:
 
     # --- state ----------------------------------------------------------------------------
     def reset(self) -> None:
-        """Back to the initial state (static equilibrium or zero), at rest; time runs on."""
+        """Back to the initial state (static equilibrium or zero), at rest; time runs on from
+        the next sample's time on the output grid (after a divergence between two samples)."""
+        next_time = self.sample_index * self.steps_per_sample * self.step
+        self.shaft_angle += self._sv[S_OMEGA] * (next_time - self.time)
+        self.time = next_time
         self.state[:5] = self.equilibrium
         self.state[5:] = 0.0
 

@@ -26,6 +26,7 @@ import math
 import re
 import sys
 import time
+from functools import partial
 
 import numpy as np
 import yaml
@@ -46,7 +47,8 @@ from std_srvs.srv import SetBool, Trigger
 
 from ..config import (BEARING_SPECS, DOF_NAMES, GLOBAL_SPECS, LOAD_NAMES, NODE_NAME,
                       ROS_BUILTIN_PARAMETERS, ConfigError, ParamSpec, SpindleConfig, flatten,
-                      global_spec, parse_parameters, specs_for, to_yaml, validate_parameter)
+                      global_spec, load_yaml, parse_parameters, specs_for, to_yaml,
+                      validate_parameter)
 from ..model import EquilibriumError
 from ..model.dynamics import DivergenceError, Simulator
 from ..recording.ros_interop import EXIT_USAGE, StoppableNode, run, usage
@@ -112,9 +114,12 @@ class SpindleSimNode(StoppableNode):
     """The twin. ``node_options`` go to :class:`rclpy.node.Node` (e.g. ``context``,
     ``parameter_overrides`` for in-process use)."""
 
-    def __init__(self, **node_options):
+    def __init__(self, shared_parameters: frozenset[str] = frozenset(), **node_options):
+        """``shared_parameters``: names given to every node (a ``/**`` params-file section);
+        unknown ones among them are ignored with a warning, any other unknown name is an
+        error."""
         super().__init__(NODE_NAME, **node_options)
-        self.config = self._declare_parameters()
+        self.config = self._declare_parameters(shared_parameters)
         try:
             self._sim = Simulator(self.config)
         except EquilibriumError as e:
@@ -170,9 +175,10 @@ class SpindleSimNode(StoppableNode):
         return self.create_publisher(msg_type, topic, qos, event_callbacks=quiet)
 
     # --- parameters -------------------------------------------------------------------------
-    def _declare_parameters(self) -> SpindleConfig:
+    def _declare_parameters(self, shared: frozenset[str]) -> SpindleConfig:
         """Declare the schema (``bearings.names`` first: it names the bearing parameters) and
-        return the validated configuration; ConfigError names a bad value."""
+        return the validated configuration; ConfigError names a bad value or an unknown
+        parameter given to this node."""
         # rclpy keeps the -p / --params-file values of this node here; checking them before
         # declaring gives the schema's message rather than a descriptor's
         overrides = {n: _plain(p.value) for n, p in
@@ -181,6 +187,10 @@ class SpindleSimNode(StoppableNode):
         names = validate_parameter(names_spec.name,
                                    overrides.get(names_spec.name, names_spec.default), ())
         specs = [names_spec] + [s for s in specs_for(names) if s.name != names_spec.name]
+        known = {s.name for s in specs}
+        for name in sorted(set(overrides) - known - shared):
+            if name not in ROS_BUILTIN_PARAMETERS and not name.startswith("qos_overrides."):
+                validate_parameter(name, overrides[name], names)  # raises: unknown parameter
         flat = {}
         for spec in specs:
             if spec.name in overrides:
@@ -188,10 +198,10 @@ class SpindleSimNode(StoppableNode):
             value = self.declare_parameter(spec.name, spec.default, _descriptor(spec)).value
             if value is not None:
                 flat[spec.name] = _plain(value)
-        self._spec_names = {s.name for s in specs}
-        for name in sorted(set(overrides) - self._spec_names):
-            if name not in ROS_BUILTIN_PARAMETERS and not name.startswith("qos_overrides."):
-                self.get_logger().warning(f"ignoring unknown parameter '{name}'")
+        self._spec_names = known
+        for name in sorted(set(overrides) & shared - known):
+            self.get_logger().warning(f"ignoring unknown parameter '{name}' (from a /** "
+                                      "section)")
         return parse_parameters(flat)
 
     def _on_set_parameters(self, params) -> SetParametersResult:
@@ -221,7 +231,7 @@ class SpindleSimNode(StoppableNode):
         f, m = msg.force, msg.torque
         values = (f.x, f.y, f.z, m.x, m.y, m.z)
         twin = self.config.twin
-        force, moment = math.hypot(f.x, f.y, f.z), math.hypot(m.x, m.y, m.z)
+        force, moment = math.hypot(f.x, f.y, f.z), math.hypot(m.x, m.y)  # m.z: not a DOF
         if not all(math.isfinite(v) for v in values):
             reason = f"not finite: {values}"
         elif force > twin.max_cutting_force:
@@ -433,24 +443,28 @@ def _ros_params_files(argv) -> list[str]:
     return files
 
 
-def _check_params_file(path: str) -> None:
+def _check_params_file(path: str) -> set[str]:
     """What rcl would reject with a multi-line error, as one ConfigError line: an unreadable
-    file, invalid YAML, or a list mixing integer and float literals (ROS 2 needs one type)."""
+    file, invalid YAML, or a list mixing integer and float literals (ROS 2 needs one type).
+    Returns the parameter names of its wildcard (``/**``) sections."""
     try:
         with open(path, encoding="utf-8") as f:
-            doc = yaml.safe_load(f)
+            doc = load_yaml(f)
     except OSError as e:
         raise ConfigError(f"cannot read parameters file '{path}': {e.strerror}") from None
     except yaml.YAMLError as e:
         raise ConfigError(f"parameters file '{path}' is not valid YAML: "
                           + " ".join(str(e).split())) from None
-    sections = doc.values() if isinstance(doc, dict) else ()
-    for section in sections:
+    shared = set()
+    for key, section in doc.items() if isinstance(doc, dict) else ():
         params = section.get("ros__parameters") if isinstance(section, dict) else None
         for name, value in flatten(params).items() if isinstance(params, dict) else ():
             if isinstance(value, list) and {int, float} <= {type(v) for v in value}:
                 raise ConfigError(f"parameter '{name}' = {value!r} in '{path}': write every "
                                   "number with a decimal point (a ROS 2 list has one type)")
+            if "*" in str(key):
+                shared.add(name)
+    return shared
 
 
 def _help() -> str:
@@ -465,9 +479,9 @@ def _help() -> str:
 def main(args=None) -> int:
     argv = sys.argv if args is None else args
     try:
-        for path in _ros_params_files(argv):
-            _check_params_file(path)
-        return run(NODE_NAME, SpindleSimNode, args, _help(), executor=EventsExecutor)
+        shared = frozenset().union(*map(_check_params_file, _ros_params_files(argv)))
+        return run(NODE_NAME, partial(SpindleSimNode, shared), args, _help(),
+                   executor=EventsExecutor)
     except ConfigError as e:
         print(f"{NODE_NAME}: error: {e}", file=sys.stderr)
     except _rclpy.RCLError as e:  # rcl rejected the --ros-args

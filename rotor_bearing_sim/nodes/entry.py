@@ -1,0 +1,33 @@
+"""Console-script entry points of the nodes (``spindle_sim``, ``mcap_recorder``,
+``mcap_player``).
+
+SIGINT and SIGTERM end the process quietly with status 0 from its first instant, while the node
+module (rclpy, the compiled kernels) is still importing; once the node is up,
+:func:`rotor_bearing_sim.recording.ros_interop.run` takes the signals over.
+"""
+from __future__ import annotations
+
+import importlib
+import signal
+
+
+def _leave(_signum, _frame):
+    raise SystemExit(0)
+
+
+def _main(module: str) -> int:
+    for s in (signal.SIGINT, signal.SIGTERM):
+        signal.signal(s, _leave)
+    return importlib.import_module(f"rotor_bearing_sim.nodes.{module}").main()
+
+
+def spindle_sim() -> int:
+    return _main("spindle_sim")
+
+
+def mcap_recorder() -> int:
+    return _main("mcap_recorder")
+
+
+def mcap_player() -> int:
+    return _main("mcap_player")
