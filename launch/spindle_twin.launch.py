@@ -2,11 +2,13 @@
 from PyPI: start the two console scripts by hand otherwise, see the README)::
 
     ros2 launch rotor_bearing_sim spindle_twin.launch.py [params_file:=FILE] [output:=run.mcap]
+        [wait_for_subscribers:=1]
 
 Both nodes read ``params_file`` (its ``spindle_sim:`` and ``mcap_recorder:`` sections, or
 ``/**``); the default is the shipped grinding spindle. The recorder records the twin's topics;
-the twin holds its time at 0 until the recorder subscribes (``wait_for_subscribers: 1``), so the
-recording starts at t = 0.
+the twin holds its time at 0 until each of its topics has ``wait_for_subscribers`` subscribers
+(default 1: the recorder's), so the recording starts at t = 0. Set it to 0 if the recorder's
+``topics`` leave some of the twin's topics out.
 """
 import os
 
@@ -25,10 +27,15 @@ def generate_launch_description():
             "params_file", default_value=os.path.join(share, "config", "grinding_spindle.yaml"),
             description="ROS 2 parameters file for the twin (and the recorder)"),
         DeclareLaunchArgument(
+            "wait_for_subscribers", default_value="1",
+            description="the twin starts once each of its topics has this many subscribers"),
+        DeclareLaunchArgument(
             "output", default_value="",
             description="MCAP file or directory of the recording ('' = ./spindle_<UTC time>.mcap)"),
         Node(package="rotor_bearing_sim", executable="spindle_sim", name="spindle_sim",
-             parameters=[params, {"wait_for_subscribers": 1}], output="screen"),
+             parameters=[params,
+                         {"wait_for_subscribers": LaunchConfiguration("wait_for_subscribers")}],
+             output="screen"),
         Node(package="rotor_bearing_sim", executable="mcap_recorder", name="mcap_recorder",
              parameters=[params, {"output": LaunchConfiguration("output")}], output="screen"),
     ])

@@ -456,17 +456,18 @@ def test_sim_time_messages_before_the_first_clock_take_its_time(probe, nodes, tm
     for i in range(3):
         pub.publish(float_array(i))
     assert pub.wait_for_all_acked(Duration(seconds=WAIT_S))
-    time.sleep(0.3)  # taken by the recorder while its clock still reads 0
+    log = tmp_path / "log.txt"
+    wait_until(lambda: "holding messages until /clock starts" in log.read_text(),
+               "the recorder holding the messages taken while its clock reads 0")
     sim_start = 500 * 10**9
     clock_pub.publish(Clock(clock=Time(sec=500)))
     assert clock_pub.wait_for_all_acked(Duration(seconds=WAIT_S))
-    time.sleep(0.3)
+    time.sleep(0.3)  # the recorder's time source takes the clock (no sign of it to wait on)
     pub.publish(float_array(3))
     assert pub.wait_for_all_acked(Duration(seconds=WAIT_S))
     assert stop_node(proc) == 0
     times = [log_time for _m, log_time, *_ in decode_all(out)[topic]]
     assert len(times) == 4 and all(t >= sim_start for t in times), times
-    assert "holding messages until /clock starts" in (tmp_path / "log.txt").read_text()
 
 
 def test_pause_resume_split_services_and_all_topics(probe, nodes, tmp_path):

@@ -1,5 +1,5 @@
 """The ROS-free recording writer and reader: split files sized by what is on disk (compressed),
-split names that never overwrite a file, and a split series read back as one recording."""
+split names that never overwrite a file, and a split bag directory read back as one recording."""
 from __future__ import annotations
 
 import numpy as np
@@ -50,7 +50,7 @@ def test_compressed_files_split_at_max_file_size_on_disk(tmp_path, compression, 
         assert 0.9 * LIMIT <= size <= LIMIT + chunk_size + SUMMARY, sizes
 
 
-def test_split_skips_names_taken_and_refuses_an_old_series(tmp_path):
+def test_split_skips_names_taken(tmp_path):
     out = tmp_path / "run.mcap"
     rec = Recording(out, compression="none", chunk_size=4096)
     rec.add_topic(TOPIC, TYPE, OFFERED, "")
@@ -61,21 +61,16 @@ def test_split_skips_names_taken_and_refuses_an_old_series(tmp_path):
     rec.close()
     assert (tmp_path / "run_1.mcap").read_bytes() == b"someone else's file"
     assert rec.paths == [out, tmp_path / "run_2.mcap"]
-    (tmp_path / "old.mcap").touch()
-    with pytest.raises(FileExistsError, match="old.mcap exists"):
-        Recording(tmp_path / "old.mcap")
-    (tmp_path / "old.mcap").unlink()
-    (tmp_path / "old_3.mcap").touch()  # a split of an earlier recording
-    with pytest.raises(FileExistsError, match="old_3.mcap exists"):
-        Recording(tmp_path / "old.mcap")
+    with pytest.raises(FileExistsError, match="run.mcap exists"):
+        Recording(out)
 
 
-def test_a_split_series_reads_as_one_recording_from_its_first_file(tmp_path):
+def test_a_split_series_reads_as_one_recording_from_its_bag_directory(tmp_path):
     messages = payloads(600)
-    rec = record(tmp_path / "run.mcap", messages, compression="zstd", chunk_size=8192,
+    rec = record(tmp_path / "bag", messages, compression="zstd", chunk_size=8192,
                  max_file_size=LIMIT)
     assert len(rec.paths) >= 3
-    (tmp_path / "run_other.mcap").touch()  # not a split number: not part of the series
-    assert recording_files(tmp_path / "run.mcap") == rec.paths
-    read = [data for _t, _topic, data in RecordingReader(tmp_path / "run.mcap").messages()]
+    assert recording_files(tmp_path / "bag") == rec.paths
+    assert recording_files(rec.paths[0]) == [rec.paths[0]]  # a file is read alone
+    read = [data for _t, _topic, data in RecordingReader(tmp_path / "bag").messages()]
     assert read == messages

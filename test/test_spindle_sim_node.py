@@ -450,10 +450,20 @@ def test_params_file_typo_fails_but_a_shared_section_is_tolerated(tmp_path):
     assert "ignoring unknown parameter 'output'" in res.stderr
 
 
+def _catches(pid: int, sig: int) -> bool:
+    """The process has a handler for ``sig`` (SigCgt of /proc/<pid>/status)."""
+    for line in Path(f"/proc/{pid}/status").read_text().splitlines():
+        if line.startswith("SigCgt:"):
+            return bool(int(line.split()[1], 16) >> (sig - 1) & 1)
+    return False
+
+
 def test_signal_during_start_up_exits_cleanly():
-    """SIGTERM while the node is still importing and compiling: status 0, no traceback."""
+    """SIGTERM while the node is still importing (its handler in place, rclpy not yet
+    started): status 0, no traceback."""
     proc = start_twin()
-    time.sleep(0.3)
+    wait_until(lambda: _catches(proc.pid, signal.SIGTERM), "the entry point's handler",
+               timeout=5.0)
     proc.send_signal(signal.SIGTERM)
     _, err = proc.communicate(timeout=WAIT_S)
     assert proc.returncode == 0 and "Traceback" not in err, err

@@ -12,7 +12,7 @@ from typing import Sequence
 
 import numpy as np
 
-from ..config import DOF_NAMES, LOAD_NAMES
+from ..config import DOF_NAMES, LOAD_NAMES, global_spec
 from ..model import Bearing, EquilibriumError, bearing_displacement
 from .common import UsageError, config_from_args, finite_float, parser, print_json, run
 from .spindle_modes import MATRIX_UNITS, format_matrix, format_vector
@@ -80,7 +80,7 @@ def render(result: dict, config_name: str) -> str:
     return "\n".join(lines)
 
 
-MAX_LOAD = 1e9  # N, N·m: far beyond any bearing, well inside floating point
+MAX_LOAD = global_spec("rotor.static_force").high  # N, N·m: the schema's bound on loads
 
 
 def _main(argv) -> int:

@@ -2,8 +2,9 @@
 ``mcap_player``).
 
 SIGINT and SIGTERM end the process quietly with status 0 from its first instant, while the node
-module (rclpy, the compiled kernels) is still importing; once the node is up,
-:func:`rotor_bearing_sim.recording.ros_interop.run` takes the signals over.
+module (rclpy, the compiled kernels) is still importing; from ``rclpy.init`` on,
+:func:`rotor_bearing_sim.recording.ros_interop.run` takes them over (a signal while the node is
+being built ends it, status 0, once it is).
 """
 from __future__ import annotations
 

@@ -1,5 +1,5 @@
-"""``mcap_player``: replays an MCAP recording (ours or rosbag2's: a file, split files or a bag
-directory) onto its topics with the original timing (issue 5).
+"""``mcap_player``: replays an MCAP recording (ours or rosbag2's: a file, or a bag directory of
+split files) onto its topics with the original timing (issue 5).
 
 The stored CDR bytes are published as they are, with the QoS the original publishers offered
 (as ``ros2 bag play`` adapts it). Message k goes out ``(log_time_k - log_time_start) / rate``

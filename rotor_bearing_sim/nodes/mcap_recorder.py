@@ -3,8 +3,9 @@
 
 Subscribes with ``raw=True`` (the CDR bytes are stored as received) and the QoS the publishers
 offer (reliable / transient-local when they all offer it). log_time = receive time on the node
-clock (sim time with ``use_sim_time``; messages that arrive before the first ``/clock`` are held
-and stamped with its time), publish_time = the DDS source timestamp.
+clock (sim time with ``use_sim_time``: up to HOLD_BEFORE_CLOCK messages that arrive before the
+first ``/clock`` are held and stamped with its time; beyond that, or at the end, they are written
+stamped 0), publish_time = the DDS source timestamp.
 
     mcap_recorder --ros-args -p output:=run.mcap -p topics:="['*']" -p max_duration:=60.0
 
@@ -35,6 +36,8 @@ ALL_TOPICS = "*"
 QUEUE_DEPTH = 1000
 #: messages taken from a subscription's queue in one callback
 TAKE_BATCH = 256
+#: messages held while a sim-time clock has not started (then written stamped 0)
+HOLD_BEFORE_CLOCK = 1000
 #: how often the ROS graph is searched for the topics to record, s
 DISCOVERY_PERIOD_S = 0.1
 
@@ -75,6 +78,7 @@ class McapRecorder(StoppableNode):
         self._paused = False
         #: with use_sim_time, messages received while the clock still reads 0 (no /clock yet)
         self._before_clock: list[tuple[str, bytes, dict]] = []
+        self._hold = True  # until HOLD_BEFORE_CLOCK messages have come without a clock
         steady = Clock(clock_type=ClockType.STEADY_TIME)  # timers run whatever use_sim_time says
         self._discovery = self.create_timer(DISCOVERY_PERIOD_S, self._discover, clock=steady)
         self._flush = self.create_timer(p["flush_interval"], self._recording.flush, clock=steady)
@@ -164,12 +168,19 @@ class McapRecorder(StoppableNode):
         if self._paused:
             return
         now = self.get_clock().now().nanoseconds
-        if now == 0:  # sim time before the first /clock: hold, to stamp with its time
+        if now == 0 and self._hold:  # sim time before the first /clock: stamp with its time
             if not self._before_clock:
                 self.get_logger().info("use_sim_time: holding messages until /clock starts")
             self._before_clock.append((topic, data, info))
+            if len(self._before_clock) < HOLD_BEFORE_CLOCK:
+                return
+            self.get_logger().warning(f"use_sim_time: no /clock after {HOLD_BEFORE_CLOCK} "
+                                      "messages; recording them at log time 0")
+            self._hold = False
+            self._write_held(now)
             return
-        self._write_held(now)
+        if self._before_clock:
+            self._write_held(now)
         self._recording.write(topic, now, info["source_timestamp"], data)
 
     def _write_held(self, log_time_ns: int) -> None:

@@ -462,7 +462,7 @@ def _check_params_file(path: str) -> set[str]:
             if isinstance(value, list) and {int, float} <= {type(v) for v in value}:
                 raise ConfigError(f"parameter '{name}' = {value!r} in '{path}': write every "
                                   "number with a decimal point (a ROS 2 list has one type)")
-            if "*" in str(key):
+            if str(key).rstrip("/").rsplit("/", 1)[-1] in ("*", "**"):  # /**, not /**/node
                 shared.add(name)
     return shared
 

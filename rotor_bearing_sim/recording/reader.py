@@ -1,5 +1,5 @@
-"""Reading recordings (no ROS here): the messages of one MCAP file, a series of split files or a
-rosbag2 bag directory, in log-time order. Files without a summary (a recorder that was killed)
+"""Reading recordings (no ROS here): the messages of one MCAP file or of a rosbag2 bag directory
+(its split files), in log-time order. Files without a summary (a recorder that was killed)
 are read as a stream up to the last complete record."""
 from __future__ import annotations
 
@@ -17,7 +17,6 @@ from mcap.records import Channel, Message, Schema
 from mcap.stream_reader import StreamReader
 
 from .ros2_mcap import QOS_KEY, Qos, parse_qos_profiles
-from .writer import split_files
 
 
 @dataclass(frozen=True)
@@ -28,14 +27,14 @@ class RecordedTopic:
 
 
 def recording_files(path: str | Path) -> list[Path]:
-    """The MCAP files of a recording: the file itself and its split continuations
-    ``<stem>_1.mcap``, ``<stem>_2.mcap``, ... (as the recorder names them), or a bag directory's
-    files (from its ``metadata.yaml``, else every ``*.mcap`` by split number)."""
+    """The MCAP files of a recording: the file itself, or a bag directory's files (from its
+    ``metadata.yaml``, else every ``*.mcap`` by split number). A series of split files is read
+    as one through its bag directory (the recorder's directory output)."""
     path = Path(path)
     if not path.is_dir():
         if not path.is_file():
             raise FileNotFoundError(f"{path}: no such file or directory")
-        return [path, *split_files(path)]
+        return [path]
     meta = path / "metadata.yaml"
     if meta.is_file():
         info = (yaml.safe_load(meta.read_text()) or {}).get("rosbag2_bagfile_information", {})
@@ -116,7 +115,8 @@ def _records(f) -> Iterator:
 
 
 class RecordingReader:
-    """The messages of a recording (file, split files or bag directory) in log-time order."""
+    """The messages of a recording (a file, or a bag directory of split files) in log-time
+    order."""
 
     def __init__(self, path: str | Path):
         self.files = [_File(p) for p in recording_files(path)]

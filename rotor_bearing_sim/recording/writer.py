@@ -8,7 +8,6 @@ each split and at the end).
 """
 from __future__ import annotations
 
-import glob
 import os
 import tempfile
 from dataclasses import dataclass
@@ -36,16 +35,6 @@ def default_output(now: datetime | None = None) -> str:
     """``./spindle_<UTC time>.mcap``."""
     now = now or datetime.now(timezone.utc)
     return f"spindle_{now.astimezone(timezone.utc):%Y%m%dT%H%M%SZ}.mcap"
-
-
-def split_files(path: Path) -> list[Path]:
-    """The existing split continuations ``<stem>_<n>.mcap`` of an output file, by n."""
-    found = []
-    for p in path.parent.glob(f"{glob.escape(path.stem)}_*.mcap"):
-        number = p.stem[len(path.stem) + 1:]
-        if number.isdigit():
-            found.append((int(number), p))
-    return [p for _n, p in sorted(found)]
 
 
 def _record_size(record) -> int:
@@ -191,9 +180,8 @@ class Recording:
                 raise FileExistsError(f"{out} exists and is not an empty directory")
             out.mkdir(parents=True, exist_ok=True)
         else:
-            taken = [p for p in [out, *split_files(out)] if p.exists()]
-            if taken:
-                raise FileExistsError(f"{taken[0]} exists")
+            if out.exists():
+                raise FileExistsError(f"{out} exists")
             out.parent.mkdir(parents=True, exist_ok=True)
         self._out = out
         self._compression = compression
@@ -223,7 +211,7 @@ class Recording:
 
     def _open_next(self) -> None:
         path = self._path(len(self.files))
-        while not self.directory_mode and self.files and path.exists():  # made since the start
+        while not self.directory_mode and self.files and path.exists():  # never overwrite
             self._skipped += 1
             path = self._path(len(self.files))
         ratio = self._file.compression_ratio if self._file else None
