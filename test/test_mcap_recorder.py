@@ -470,6 +470,27 @@ def test_sim_time_messages_before_the_first_clock_take_its_time(probe, nodes, tm
     assert len(times) == 4 and all(t >= sim_start for t in times), times
 
 
+def test_sim_time_without_a_clock_records_at_log_time_0(probe, nodes, tmp_path):
+    """With use_sim_time and no /clock at all, the held messages are bounded: past
+    HOLD_BEFORE_CLOCK they are written at log time 0, with a warning; none is lost."""
+    from rotor_bearing_sim.nodes.mcap_recorder import HOLD_BEFORE_CLOCK
+    topic, n = "/data", HOLD_BEFORE_CLOCK + 50
+    pub = probe.publisher(Float64MultiArray, topic)
+    out = tmp_path / "noclock.mcap"
+    proc = nodes.start("mcap_recorder", "-p", f"output:={out}", "-p", f"topics:=['{topic}']",
+                      "-p", "use_sim_time:=true", log=tmp_path / "log.txt")
+    wait_matched([pub], count=1)
+    for i in range(n):
+        pub.publish(float_array(i))
+    assert pub.wait_for_all_acked(Duration(seconds=WAIT_S))
+    log = tmp_path / "log.txt"
+    wait_until(lambda: f"no /clock after {HOLD_BEFORE_CLOCK} messages" in log.read_text(),
+               "the warning")
+    assert stop_node(proc) == 0
+    times = [log_time for _m, log_time, *_ in decode_all(out)[topic]]
+    assert len(times) == n and set(times) == {0}
+
+
 def test_pause_resume_split_services_and_all_topics(probe, nodes, tmp_path):
     """topics ['*'] picks up topics that appear after the start; messages while paused are not
     recorded; ~/split continues in <stem>_1.mcap."""
