@@ -102,10 +102,11 @@ class Ros2McapFile:
         schema_id = self._schemas.get(topic.type)
         if schema_id is None:
             encoding, text = fmt.message_definition(topic.type)
-            schema_id = self._writer.register_schema(topic.type, encoding, text.encode())
+            data = text.encode()
+            schema_id = self._writer.register_schema(topic.type, encoding, data)
             self._schemas[topic.type] = schema_id
             self._pending += _record_size(Schema(id=schema_id, name=topic.type, encoding=encoding,
-                                                 data=text.encode()))
+                                                 data=data))
         metadata = {fmt.QOS_KEY: fmt.qos_profiles_yaml(topic.offered_qos),
                     fmt.TYPE_HASH_KEY: topic.type_hash}
         channel_id = self._writer.register_channel(topic.name, fmt.MESSAGE_ENCODING, schema_id,
@@ -193,7 +194,7 @@ class Recording:
         self._file_topics: dict[str, int] = {}  # topic -> messages in the current file
         self._file: Ros2McapFile | None = None
         self._file_start_ns: int | None = None
-        self._skipped = 0  # split numbers taken by files that were there before
+        self._number = 0  # split number of the next file
         self._open_next()
 
     # --- files ----------------------------------------------------------------------------------
@@ -202,18 +203,18 @@ class Recording:
         folder = self._out if self.directory_mode else self._out.parent
         return [folder / f.path for f in self.files]
 
-    def _path(self, index: int) -> Path:
+    def _path(self, number: int) -> Path:
         if self.directory_mode:
-            return self._out / f"{self._out.name}_{index}.mcap"
-        if index == 0:
+            return self._out / f"{self._out.name}_{number}.mcap"
+        if number == 0:
             return self._out
-        return self._out.with_name(f"{self._out.stem}_{index + self._skipped}.mcap")
+        return self._out.with_name(f"{self._out.stem}_{number}.mcap")
 
     def _open_next(self) -> None:
-        path = self._path(len(self.files))
-        while not self.directory_mode and self.files and path.exists():  # never overwrite
-            self._skipped += 1
-            path = self._path(len(self.files))
+        while self._path(self._number).exists():  # a split never overwrites a file
+            self._number += 1
+        path = self._path(self._number)
+        self._number += 1
         ratio = self._file.compression_ratio if self._file else None
         self._file = Ros2McapFile(path, self._compression, self._chunk_size, ratio)
         self.files.append(FileStats(path.name))
