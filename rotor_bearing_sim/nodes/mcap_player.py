@@ -15,21 +15,18 @@ from __future__ import annotations
 import threading
 import time
 
-from rclpy.duration import Duration
-from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
+from rclpy.qos import DurabilityPolicy, QoSProfile
 from rosgraph_msgs.msg import Clock
 
 from ..recording.reader import RecordingReader
 from ..recording.ros_interop import (StoppableNode, bad_parameter, message_type, publisher_qos,
-                                     run, usage)
+                                     run, usage, wait_for_acks)
 
 NODE_NAME = "mcap_player"
 ALL_TOPICS = "*"
 CLOCK_TOPIC = "/clock"
 #: publisher history of volatile topics (transient-local ones keep the last 10)
 QUEUE_DEPTH = 100
-#: longest wait for subscribers to acknowledge the last messages before exiting, s
-ACK_TIMEOUT_S = 2.0
 
 PARAMETERS = {
     "input": ("", "MCAP file, or a bag directory (split files, metadata.yaml)"),
@@ -134,7 +131,10 @@ class McapPlayer(StoppableNode):
                 if not self._play_from(start) or not self._loop:
                     return
         finally:
-            self._wait_for_acks()
+            missing = wait_for_acks(self._outputs.values())
+            if missing:
+                self.get_logger().warning("subscribers did not acknowledge the last messages "
+                                          "of " + ", ".join(missing))
             self.get_logger().info(f"published {self.published} messages on "
                                    f"{len(self._outputs)} topics")
             self.finished = True
@@ -184,14 +184,6 @@ class McapPlayer(StoppableNode):
             until = target if self._clock_pub is None else min(target, self._next_tick)
             if self._halt.wait(until - now):
                 return False
-
-    def _wait_for_acks(self) -> None:
-        deadline = time.monotonic() + ACK_TIMEOUT_S
-        for p in self._outputs.values():
-            if p.qos_profile.reliability == ReliabilityPolicy.RELIABLE:
-                left = deadline - time.monotonic()
-                if left <= 0 or not p.wait_for_all_acked(Duration(seconds=left)):
-                    return
 
     # --- end ----------------------------------------------------------------------------------------
     def stop(self) -> None:

@@ -36,7 +36,6 @@ from geometry_msgs.msg import PoseStamped, Wrench
 from rcl_interfaces.msg import (FloatingPointRange, IntegerRange, ParameterDescriptor,
                                 SetParametersResult)
 from rclpy.clock import Clock, ClockType
-from rclpy.duration import Duration
 from rclpy.event_handler import PublisherEventCallbacks
 from rclpy.experimental import EventsExecutor
 from rclpy.impl.implementation_singleton import rclpy_implementation as _rclpy
@@ -51,7 +50,7 @@ from ..config import (BEARING_SPECS, DOF_NAMES, GLOBAL_SPECS, LOAD_NAMES, NODE_N
                       validate_parameter)
 from ..model import EquilibriumError
 from ..model.dynamics import DivergenceError, Simulator
-from ..recording.ros_interop import EXIT_USAGE, StoppableNode, run, usage
+from ..recording.ros_interop import EXIT_USAGE, StoppableNode, run, usage, wait_for_acks
 from .arrays import matrix_array, sample_array
 
 #: samples per Simulator.run call (≈ 1 ms at the default); the budget is checked between calls
@@ -65,9 +64,6 @@ WARN_FRACTION = 0.95
 DIAGNOSTICS_PERIOD_S = 1.0
 #: history of the array topics (messages kept for a slow reliable subscriber: 1 s at 100 Hz)
 ARRAY_DEPTH = 100
-#: longest wait at exit for subscribers to acknowledge the last messages, s (a subscriber in
-#: another process acknowledged after about 1 s in our measurements)
-ACK_TIMEOUT_S = 2.0
 FRAME_ID = "spindle"  # the fixed spindle frame X_s Y_s Z_s
 
 MATRIX_LABELS = ",".join(DOF_NAMES)
@@ -421,10 +417,13 @@ class SpindleSimNode(StoppableNode):
 
     def close(self) -> None:
         """Give reliable subscribers (a recorder) time to acknowledge the last messages."""
-        deadline = time.monotonic() + ACK_TIMEOUT_S
-        for pub in (*self._pub.values(), self._pose_pub, self._config_pub):
-            pub.wait_for_all_acked(Duration(nanoseconds=max(0, int(
-                (deadline - time.monotonic()) * 1e9))))
+        publishers = [*self._pub.values(), self._pose_pub, self._config_pub]
+        if self._clock_pub is not None:
+            publishers.append(self._clock_pub)
+        missing = wait_for_acks(publishers)
+        if missing:
+            self.get_logger().warning("subscribers did not acknowledge the last messages of "
+                                      + ", ".join(missing))
         self.get_logger().info(f"published {self._published} samples up to t = "
                                f"{self._sim.time:.6f} s")
 

@@ -26,6 +26,24 @@ from . import ros2_mcap as fmt
 from .ros2_mcap import Qos
 
 EXIT_USAGE = 2
+#: longest wait at exit for reliable subscribers to acknowledge the last messages, s: above
+#: Fast DDS's 3 s heartbeat period, after which a fragment lost under load is repaired (at 2 s
+#: the last large message of a busy run was sometimes lost)
+ACK_TIMEOUT_S = 10.0
+
+
+def wait_for_acks(publishers, timeout_s: float = ACK_TIMEOUT_S) -> list[str]:
+    """Wait (at most ``timeout_s`` in all) until every subscriber of each reliable publisher
+    has acknowledged its messages; returns the topics still unacknowledged."""
+    deadline = time.monotonic() + timeout_s
+    missing = []
+    for pub in publishers:
+        if pub.qos_profile.reliability != ReliabilityPolicy.RELIABLE:
+            continue
+        left = max(0.0, deadline - time.monotonic())
+        if not pub.wait_for_all_acked(Duration(nanoseconds=int(left * 1e9))):
+            missing.append(pub.topic_name)
+    return missing
 
 
 def message_type(type_name: str) -> type:
