@@ -458,14 +458,22 @@ def _catches(pid: int, sig: int) -> bool:
     return False
 
 
-def test_signal_during_start_up_exits_cleanly():
-    """SIGTERM while the node is still importing (its handler in place, rclpy not yet
-    started): status 0, no traceback."""
+@pytest.mark.parametrize("delay_s", [0.0, 0.1, 0.2, 0.3, 0.4, 0.5, 0.7, 1.0])
+def test_signal_during_start_up_exits_cleanly(delay_s):
+    """SIGTERM at moments through the start-up (numpy, rclpy and the kernels importing, then
+    the node being built): status 0, no traceback, no hang. A handler that raised there once
+    surfaced as numpy's ImportError and once was swallowed."""
     proc = start_twin()
-    wait_until(lambda: _catches(proc.pid, signal.SIGTERM), "the entry point's handler",
-               timeout=5.0)
-    proc.send_signal(signal.SIGTERM)
-    _, err = proc.communicate(timeout=WAIT_S)
+    try:
+        wait_until(lambda: _catches(proc.pid, signal.SIGTERM), "the entry point's handler",
+                   timeout=5.0)
+        time.sleep(delay_s)
+        proc.send_signal(signal.SIGTERM)
+        _, err = proc.communicate(timeout=WAIT_S)
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+            proc.wait()
     assert proc.returncode == 0 and "Traceback" not in err, err
 
 
