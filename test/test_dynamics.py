@@ -7,6 +7,8 @@ linearisation of the nonlinear one; and the offline CLIs spindle_simulate and sp
 subprocess (normative npz / JSON keys, one error line and exit code 2 for bad input)."""
 import json
 import math
+import os
+import shutil
 import subprocess
 import sys
 from pathlib import Path
@@ -69,6 +71,44 @@ def random_states(sim: Simulator, count: int, seed: int = 3) -> np.ndarray:
 
 
 # --- the right-hand side ---------------------------------------------------------------------
+_COMPILES = """
+import json, sys
+import numpy as np
+import numba
+from rotor_bearing_sim.config import load_config
+from rotor_bearing_sim.model.dynamics import Simulator
+from rotor_bearing_sim.model.modal import modal_analysis
+for contact in ("nonlinear", "quasi_linear"):
+    sim = Simulator(load_config(None, ["model.contact_model:=" + contact]))
+    sim.run(4, matrices_every=1)
+    sim.derivative(0.0, np.zeros(10))
+    sim.matrices()
+    sim.energy()
+modal_analysis(sim.rotor, 3000.0)
+sim.rotor.bearings[0].ball_states(np.zeros(5))
+misses = {f"{m.__name__}.{name}": sum(f.stats.cache_misses.values())
+          for m in sys.modules.values() if m.__name__.startswith("rotor_bearing_sim.model")
+          for name, f in vars(m).items() if isinstance(f, numba.core.registry.CPUDispatcher)}
+print(json.dumps({k: v for k, v in misses.items() if v}))
+"""
+
+
+def test_a_warm_cache_compiles_nothing(tmp_path):
+    """A second process finds every kernel it runs in numba's cache (a warm start of ~0.2 s).
+    A cached entry taking a function argument missed every time, added a cache entry per
+    process, and at random failed to save its index (ReferenceError)."""
+    cache = tmp_path / "numba_cache"
+    shipped = Path(os.environ["NUMBA_CACHE_DIR"])
+    if shipped.is_dir():
+        shutil.copytree(shipped, cache)
+    env = {**os.environ, "NUMBA_CACHE_DIR": str(cache)}
+    runs = [subprocess.run([sys.executable, "-c", _COMPILES], env=env, capture_output=True,
+                           text=True, timeout=300) for _ in range(2)]
+    for r in runs:
+        assert r.returncode == 0, r.stderr
+    assert json.loads(runs[1].stdout) == {}
+
+
 @pytest.mark.parametrize("model", MODELS)
 def test_derivative_is_the_equation_of_motion(model):
     sim = simulator(*DAMPED, *UNBALANCED, *MODELS[model],

@@ -339,9 +339,11 @@ def _integrate_quasi_linear(state, t0, phi0, h, steps_per_sample, rates, sv, par
                       out_loads, every, first, out_k, out_d)
 
 
-@njit(**JIT)
+@njit(**JIT, inline="always")
 def _derivative(restoring, state, phi, rates, sv, params, rings, preload, tmat, work, out):
-    """d/dt [q, q̇] at one state (for reference integrators and tests)."""
+    """d/dt [q, q̇] at one state (for reference integrators and tests). Inlined into one entry
+    per restoring force: a cached entry taking the force as an argument breaks numba's cache
+    index (its key holds a weak reference to the function)."""
     nb = params.shape[0]
     loads = np.empty((nb, 5))
     trig = np.empty((nb + 1, 2))
@@ -351,6 +353,19 @@ def _derivative(restoring, state, phi, rates, sv, params, rings, preload, tmat, 
          tmat, work, np.empty((5, 5, 5)), loads, qdd)
     out[:5] = state[5:]
     out[5:] = qdd
+
+
+@njit(**JIT)
+def _derivative_nonlinear(state, phi, rates, sv, params, rings, preload, tmat, work, out):
+    """:func:`_derivative` with the nonlinear ball forces."""
+    _derivative(_nonlinear_load, state, phi, rates, sv, params, rings, preload, tmat, work, out)
+
+
+@njit(**JIT)
+def _derivative_quasi_linear(state, phi, rates, sv, params, rings, preload, tmat, work, out):
+    """:func:`_derivative` with the quasi-linear restoring force (Eq 67)."""
+    _derivative(_quasi_linear_load, state, phi, rates, sv, params, rings, preload, tmat, work,
+                out)
 
 
 class Simulator:
@@ -377,8 +392,8 @@ class Simulator:
         sv = np.zeros(N_SYS)
         sv[S_INV_M:S_INV_M + 5] = 1.0 / np.diag(r.mass_matrix())
         quasi = config.model.contact_model == "quasi_linear"
-        self._restoring = _quasi_linear_load if quasi else _nonlinear_load
         self._integrator = _integrate_quasi_linear if quasi else _integrate_nonlinear
+        self._derivative = _derivative_quasi_linear if quasi else _derivative_nonlinear
         sv[S_CAGE] = config.model.cage_rotation
         sv[S_DIAG] = config.model.coupling == "diagonal"
         sv[S_MAXDEF] = sim.max_ball_deformation
@@ -494,10 +509,8 @@ class Simulator:
         """d/dt [q, q̇] at time t (s) from the current time and shaft angle, state y (10)."""
         out = np.empty(10)
         phi = self.shaft_angle + self._sv[S_OMEGA] * (t - self.time)
-        _derivative(self._restoring, np.ascontiguousarray(y, dtype=float), phi, self._rates,
-                    self._sv,
-                    self._params,
-                    self._rings, self._preload, self._tmat, self._work, out)
+        self._derivative(np.ascontiguousarray(y, dtype=float), phi, self._rates, self._sv,
+                         self._params, self._rings, self._preload, self._tmat, self._work, out)
         return out
 
     def energy(self, y=None) -> float:
