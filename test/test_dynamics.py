@@ -86,10 +86,12 @@ for contact in ("nonlinear", "quasi_linear"):
     sim.energy()
 modal_analysis(sim.rotor, 3000.0)
 sim.rotor.bearings[0].ball_states(np.zeros(5))
-misses = {f"{m.__name__}.{name}": sum(f.stats.cache_misses.values())
-          for m in sys.modules.values() if m.__name__.startswith("rotor_bearing_sim.model")
-          for name, f in vars(m).items() if isinstance(f, numba.core.registry.CPUDispatcher)}
-print(json.dumps({k: v for k, v in misses.items() if v}))
+kernels = {f"{m.__name__}.{name}": f for m in list(sys.modules.values())
+           if getattr(m, "__name__", "").startswith("rotor_bearing_sim.model")
+           for name, f in vars(m).items() if isinstance(f, numba.core.registry.CPUDispatcher)}
+print(json.dumps({stat: {k: n for k, f in kernels.items()
+                         if (n := sum(getattr(f.stats, stat).values()))}
+                  for stat in ("cache_hits", "cache_misses")}))
 """
 
 
@@ -106,7 +108,11 @@ def test_a_warm_cache_compiles_nothing(tmp_path):
                            text=True, timeout=300) for _ in range(2)]
     for r in runs:
         assert r.returncode == 0, r.stderr
-    assert json.loads(runs[1].stdout) == {}
+    second = json.loads(runs[1].stdout)
+    assert second["cache_misses"] == {}
+    entries = [f"rotor_bearing_sim.model.dynamics._{name}_{contact}"
+               for name in ("integrate", "derivative") for contact in ("nonlinear", "quasi_linear")]
+    assert all(second["cache_hits"].get(e) for e in entries), second["cache_hits"]
 
 
 @pytest.mark.parametrize("model", MODELS)

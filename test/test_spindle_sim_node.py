@@ -15,6 +15,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from mcap.reader import make_reader
 
 os.environ.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
 os.environ.setdefault("ROS_DOMAIN_ID", str(100 + os.getpid() % 100))
@@ -33,6 +34,7 @@ from std_srvs.srv import SetBool, Trigger  # noqa: E402
 
 from rotor_bearing_sim.config import config_from_yaml, load_config  # noqa: E402
 from rotor_bearing_sim.model import Rotor  # noqa: E402
+from rotor_bearing_sim.nodes import stop_request  # noqa: E402
 from rotor_bearing_sim.nodes.arrays import unpack  # noqa: E402
 from rotor_bearing_sim.nodes.spindle_sim import SpindleSimNode  # noqa: E402
 
@@ -458,12 +460,31 @@ def _catches(pid: int, sig: int) -> bool:
     return False
 
 
-@pytest.mark.parametrize("delay_s", [0.0, 0.1, 0.2, 0.3, 0.4, 0.5, 0.7, 1.0])
-def test_signal_during_start_up_exits_cleanly(delay_s):
+def test_a_signal_only_requests_a_stop():
+    """The handler the console scripts install first neither raises nor exits: a signal
+    landing inside an import cannot become that import's error or be swallowed."""
+    previous = stop_request.handle_signals()
+    try:
+        os.kill(os.getpid(), signal.SIGTERM)
+        wait_until(stop_request.REQUESTED.is_set, "the stop request", timeout=5.0)
+    finally:
+        stop_request.restore(previous)
+    assert not stop_request.REQUESTED.is_set() and signal.getsignal(signal.SIGTERM) == previous[
+        signal.SIGTERM]
+
+
+@pytest.mark.parametrize("delay_s", [0.0, 0.1, 0.2, 0.4, 0.7, 1.0])
+@pytest.mark.parametrize("executable", ["spindle_sim", "mcap_recorder"])
+def test_signal_during_start_up_exits_cleanly(executable, delay_s, tmp_path):
     """SIGTERM at moments through the start-up (numpy, rclpy and the kernels importing, then
-    the node being built): status 0, no traceback, no hang. A handler that raised there once
-    surfaced as numpy's ImportError and once was swallowed."""
-    proc = start_twin()
+    the node being built, then running): status 0, no traceback, no hang, and a recording, if
+    begun, readable to its end. A handler that raised there once surfaced as numpy's
+    ImportError and once was swallowed."""
+    out = tmp_path / "run.mcap"
+    proc = subprocess.Popen([str(BIN / executable), "--ros-args", "-p", f"output:={out}"]
+                            if executable == "mcap_recorder" else
+                            [str(BIN / executable), "--ros-args"],
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     try:
         wait_until(lambda: _catches(proc.pid, signal.SIGTERM), "the entry point's handler",
                    timeout=5.0)
@@ -475,6 +496,9 @@ def test_signal_during_start_up_exits_cleanly(delay_s):
             proc.kill()
             proc.wait()
     assert proc.returncode == 0 and "Traceback" not in err, err
+    if out.exists():
+        with open(out, "rb") as f:
+            assert make_reader(f).get_summary() is not None
 
 
 @pytest.mark.parametrize("args, words", [

@@ -1,27 +1,20 @@
 """Console-script entry points of the nodes (``spindle_sim``, ``mcap_recorder``,
 ``mcap_player``).
 
-SIGINT and SIGTERM end the process quietly with status 0 from its first instant, while the node
-module (numpy, rclpy, the compiled kernels) is still importing: nothing is open yet, so the
-handler leaves at once with ``os._exit`` (an exception raised there would surface inside whatever
-C extension is importing, as its ImportError, or be swallowed). From ``rclpy.init`` on,
-:func:`rotor_bearing_sim.recording.ros_interop.run` takes them over (a signal while the node is
-being built ends it, status 0, once it is).
+SIGINT and SIGTERM request a stop (:mod:`.stop_request`) from the moment this module is imported,
+some 25–50 ms after the interpreter starts, while the node module (numpy, rclpy, the compiled
+kernels) is still importing. A request made then takes effect when the imports end (about 1 s):
+:func:`rotor_bearing_sim.recording.ros_interop.run` returns 0 without starting the node.
 """
 from __future__ import annotations
 
 import importlib
-import os
-import signal
 
-
-def _leave(_signum, _frame):
-    os._exit(0)
+from .stop_request import handle_signals
 
 
 def _main(module: str) -> int:
-    for s in (signal.SIGINT, signal.SIGTERM):
-        signal.signal(s, _leave)
+    handle_signals()
     return importlib.import_module(f"rotor_bearing_sim.nodes.{module}").main()
 
 

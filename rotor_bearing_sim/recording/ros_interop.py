@@ -4,9 +4,7 @@ recorder and player share (SIGINT/SIGTERM: stop, drain what has arrived, close, 
 from __future__ import annotations
 
 import importlib
-import signal
 import sys
-import threading
 import time
 from typing import Callable, Sequence
 
@@ -22,6 +20,7 @@ from rclpy.signals import SignalHandlerOptions
 from rclpy.utilities import remove_ros_args
 
 from ..config import ConfigError
+from ..nodes import stop_request
 from . import ros2_mcap as fmt
 from .ros2_mcap import Qos
 
@@ -173,8 +172,10 @@ def bad_parameter(name: str, value, allowed: str) -> ConfigError:
 def run(prog: str, make_node: Callable[[], StoppableNode], args=None, help_text: str = "",
         drain_s: float = 2.0, executor: Callable[[], Executor] = SingleThreadedExecutor) -> int:
     """Spin a node until SIGINT/SIGTERM (or ``node.finished``), take the messages that have
-    already arrived (for at most ``drain_s``), close and destroy it. Returns the exit status:
-    0; 2 with one line on stderr for a bad parameter or argument."""
+    already arrived (for at most ``drain_s``), close and destroy it. A stop requested before
+    (:mod:`rotor_bearing_sim.nodes.stop_request`, while the node module imported) returns 0
+    without starting the node. Returns the exit status: 0; 2 with one line on stderr for a bad
+    parameter or argument."""
     extra = remove_ros_args(sys.argv if args is None else args)[1:]
     if "-h" in extra or "--help" in extra:
         print(help_text)
@@ -183,21 +184,30 @@ def run(prog: str, make_node: Callable[[], StoppableNode], args=None, help_text:
         print(f"{prog}: error: unexpected argument {extra[0]!r} (parameters are set with "
               f"--ros-args -p NAME:=VALUE)", file=sys.stderr)
         return EXIT_USAGE
-    stop = threading.Event()
-    rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.NO)
-    previous = {s: signal.signal(s, lambda *_: stop.set())
-                for s in (signal.SIGINT, signal.SIGTERM)}
-    node = None
+    previous = stop_request.handle_signals()
     try:
+        if stop_request.REQUESTED.is_set():
+            return 0
+        rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.NO)
         try:
-            node = make_node()
-        except ConfigError as e:
-            print(f"{prog}: error: {e}", file=sys.stderr)
-            return EXIT_USAGE
+            return _spin(prog, make_node, drain_s, executor)
+        finally:
+            rclpy.try_shutdown()
+    finally:
+        stop_request.restore(previous)
+
+
+def _spin(prog: str, make_node, drain_s: float, executor) -> int:
+    try:
+        node = make_node()
+    except ConfigError as e:
+        print(f"{prog}: error: {e}", file=sys.stderr)
+        return EXIT_USAGE
+    try:
         spinner = executor()
         spinner.add_node(node)
         try:
-            while not stop.is_set() and not node.finished:
+            while not stop_request.REQUESTED.is_set() and not node.finished:
                 spinner.spin_once(timeout_sec=0.1)
             node.stop()
             deadline = time.monotonic() + drain_s
@@ -210,9 +220,7 @@ def run(prog: str, make_node: Callable[[], StoppableNode], args=None, help_text:
             pass
         return 0
     finally:
-        if node is not None:
+        try:
             node.close()
+        finally:
             node.destroy_node()
-        rclpy.try_shutdown()
-        for s, handler in previous.items():
-            signal.signal(s, handler)
