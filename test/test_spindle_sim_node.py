@@ -338,7 +338,7 @@ def test_invalid_wrenches_are_rejected_and_the_last_valid_one_kept():
 
 def test_falling_behind_says_warn_without_a_gap():
     """A factor the machine cannot reach: diagnostics WARN with the achieved factor; the
-    samples still come without a gap."""
+    samples still come without a gap; a rejected input meanwhile is named beside it."""
     with Graph({"real_time_factor": 500.0}) as g:
         wait_until(lambda: g.level() == DiagnosticStatus.WARN
                    and "falling behind" in g.diagnostics()[0].message, "WARN: falling behind")
@@ -347,6 +347,9 @@ def test_falling_behind_says_warn_without_a_gap():
         assert 0.0 < float(values["achieved_real_time_factor"]) < 0.95 * 500.0
         _, rows = g.rows("mass_center/pose")
         np.testing.assert_allclose(np.diff(rows[:, 0]), 1.0 / FS, rtol=1e-6)
+        g.publish_wrench(math.nan, 0.0, 0.0)
+        wait_until(lambda: "falling behind" in (m := g.diagnostics()[0].message)
+                   and "rejected 1 cutting_force" in m, "both reasons in one status")
 
 
 def test_parameters_rejected_with_a_reason_and_applied_at_runtime():

@@ -374,6 +374,13 @@ class SpindleSimNode(StoppableNode):
         step_us = 1e6 * iv["cpu"] / iv["steps"] if iv["steps"] else 0.0
         rejected = self._rejected - iv["rejected"]
         level, message = DiagnosticStatus.OK, f"running at {achieved:.3g}× real time"
+        warnings = []
+        if requested > 0 and achieved < WARN_FRACTION * requested:
+            warnings.append(f"falling behind: {achieved:.3g}× real time of {requested:g}× "
+                            f"requested ({self._overruns} overruns)")
+        if rejected:
+            warnings.append(f"rejected {rejected} cutting_force messages: "
+                            f"{self._last_rejection}")
         if self._error:
             level, message = DiagnosticStatus.ERROR, f"{self._error}; call ~/reset"
         elif self._paused:
@@ -383,13 +390,8 @@ class SpindleSimNode(StoppableNode):
                        "every topic")
         elif self.finished:
             message = f"finished at t = {self._sim.time:.3f} s"
-        elif requested > 0 and achieved < WARN_FRACTION * requested:
-            level = DiagnosticStatus.WARN
-            message = (f"falling behind: {achieved:.3g}× real time of {requested:g}× requested "
-                       f"({self._overruns} overruns)")
-        elif rejected:
-            level = DiagnosticStatus.WARN
-            message = f"rejected {rejected} cutting_force messages: {self._last_rejection}"
+        elif warnings:
+            level, message = DiagnosticStatus.WARN, "; ".join(warnings)
         elif requested == 0.0:
             message += " (as fast as possible)"
         values = {
