@@ -198,6 +198,8 @@ def run(prog: str, make_node: Callable[[], StoppableNode], args=None, help_text:
 
 
 def _spin(prog: str, make_node, drain_s: float, executor) -> int:
+    """Build the node, spin it until a stop is requested or it finishes, drain, close and
+    destroy it (both, whatever raises); the exit status."""
     try:
         node = make_node()
     except ConfigError as e:
