@@ -131,10 +131,7 @@ class McapPlayer(StoppableNode):
                 if not self._play_from(start) or not self._loop:
                     return
         finally:
-            missing = wait_for_acks(self._outputs.values())
-            if missing:
-                self.get_logger().warning("subscribers did not acknowledge the last messages "
-                                          "of " + ", ".join(missing))
+            wait_for_acks(self._outputs.values(), self.get_logger())
             self.get_logger().info(f"published {self.published} messages on "
                                    f"{len(self._outputs)} topics")
             self.finished = True

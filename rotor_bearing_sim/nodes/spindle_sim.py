@@ -422,10 +422,7 @@ class SpindleSimNode(StoppableNode):
         publishers = [*self._pub.values(), self._pose_pub, self._config_pub]
         if self._clock_pub is not None:
             publishers.append(self._clock_pub)
-        missing = wait_for_acks(publishers)
-        if missing:
-            self.get_logger().warning("subscribers did not acknowledge the last messages of "
-                                      + ", ".join(missing))
+        wait_for_acks(publishers, self.get_logger())
         self.get_logger().info(f"published {self._published} samples up to t = "
                                f"{self._sim.time:.6f} s")
 
@@ -459,11 +456,12 @@ def _check_params_file(path: str) -> set[str]:
     shared = set()
     for key, section in doc.items() if isinstance(doc, dict) else ():
         params = section.get("ros__parameters") if isinstance(section, dict) else None
+        wildcard = str(key).rstrip("/").rsplit("/", 1)[-1] in ("*", "**")  # /**, not /**/node
         for name, value in flatten(params).items() if isinstance(params, dict) else ():
             if isinstance(value, list) and {int, float} <= {type(v) for v in value}:
                 raise ConfigError(f"parameter '{name}' = {value!r} in '{path}': write every "
                                   "number with a decimal point (a ROS 2 list has one type)")
-            if str(key).rstrip("/").rsplit("/", 1)[-1] in ("*", "**"):  # /**, not /**/node
+            if wildcard:
                 shared.add(name)
     return shared
 

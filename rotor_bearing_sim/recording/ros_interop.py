@@ -31,9 +31,9 @@ EXIT_USAGE = 2
 ACK_TIMEOUT_S = 10.0
 
 
-def wait_for_acks(publishers, timeout_s: float = ACK_TIMEOUT_S) -> list[str]:
+def wait_for_acks(publishers, logger, timeout_s: float = ACK_TIMEOUT_S) -> None:
     """Wait (at most ``timeout_s`` in all) until every subscriber of each reliable publisher
-    has acknowledged its messages; returns the topics still unacknowledged."""
+    has acknowledged its messages; ``logger`` warns with the topics still unacknowledged."""
     deadline = time.monotonic() + timeout_s
     missing = []
     for pub in publishers:
@@ -42,7 +42,9 @@ def wait_for_acks(publishers, timeout_s: float = ACK_TIMEOUT_S) -> list[str]:
         left = max(0.0, deadline - time.monotonic())
         if not pub.wait_for_all_acked(Duration(nanoseconds=int(left * 1e9))):
             missing.append(pub.topic_name)
-    return missing
+    if missing:
+        logger.warning("subscribers did not acknowledge the last messages of "
+                       + ", ".join(missing))
 
 
 def message_type(type_name: str) -> type:
