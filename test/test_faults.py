@@ -4,7 +4,9 @@ spectrum of the faulty bearing's housing accelerometer (Randall & Antoni, MSSP 2
 healthy bearing (a run of the model before the faults existed, test/data).
 
 The spindle is the default (grinding spindle of Table 6) at 1000 rpm with gravity, cage slip 1 %
-on both bearings and accelerometer noise; a spall 1 mm wide, 20 µm deep, on the left bearing.
+on both bearings and accelerometer noise; a spall 1 mm wide, 20 µm deep, on the left bearing
+(the runs: ``rotor_bearing_sim.reproduction.fault_runs``, shared with the report's fault
+section).
 Envelope: band 2.5-5.5 kHz around the 4 kHz housing resonance, the squared-envelope power
 spectra of 1-s segments averaged (1 Hz resolution) with ``rotor_bearing_sim.monitoring``."""
 import math
@@ -19,35 +21,17 @@ from scipy import signal
 from rotor_bearing_sim.config import BearingFaults, ConfigError, RaceSpall, load_config
 from rotor_bearing_sim.model import Bearing
 from rotor_bearing_sim.model.dynamics import Simulator
-from rotor_bearing_sim.model.sensors import default_accelerometers
-from rotor_bearing_sim.monitoring import (
-    FaultFrequencies,
-    band_pass,
-    envelope_spectrum,
-    fault_levels,
-    indicators,
-)
+from rotor_bearing_sim.monitoring import band_pass, envelope_spectrum, fault_levels, indicators
+from rotor_bearing_sim.reproduction import fault_runs as runs
+from rotor_bearing_sim.reproduction.fault_runs import accelerometer, line_db
+from rotor_bearing_sim.reproduction.fault_runs import fault_frequencies as frequencies
+from rotor_bearing_sim.reproduction.fault_runs import record as simulate
 
 sys.path.insert(0, str(Path(__file__).parent))
 from healthy_reference import FIXTURE, reference_run  # noqa: E402
 
 BAND = (2500.0, 5500.0)  # Hz, around the default housing resonance
-SPALL = ["bearings.left.faults.{}.depth:=2.0e-5", "bearings.left.faults.{}.width:=1.0e-3"]
-SLIP = ["bearings.left.faults.cage_slip:=0.01", "bearings.right.faults.cage_slip:=0.01"]
-
-
-def simulate(overrides, seconds, rpm=1000.0, wrench=(0.0, 0.0, 0.0, 0.0, 0.0), settle=0.2):
-    cfg = load_config(None, [f"speed_rpm:={rpm}"] + list(overrides))
-    sim = Simulator(cfg, accelerometers=default_accelerometers([b.name for b in cfg.bearings]))
-    sim.wrench = wrench
-    fs = cfg.simulation.sample_rate
-    sim.run(int(settle * fs))
-    return sim, sim.run(int(seconds * fs))
-
-
-def frequencies(sim, rpm=1000.0, bearing=0):
-    cf = sim.rotor.bearings[bearing].operating_frequencies(rpm)
-    return FaultFrequencies(cf.shaft, cf.cage, cf.bpfo, cf.bpfi, cf.bsf)
+SLIP = runs.cage_slip()  # 1 % on both bearings
 
 
 def averaged_envelope(x, fs, segment=1.0):
@@ -55,18 +39,6 @@ def averaged_envelope(x, fs, segment=1.0):
     n = int(segment * fs)
     spectra = [envelope_spectrum(x[i:i + n], fs, band=BAND) for i in range(0, x.size - n + 1, n)]
     return spectra[0].f, np.mean([s.S for s in spectra], axis=0)
-
-
-def line_db(f, S, centre, floor, tolerance=0.01):
-    """The peak within ± tolerance (at least ±1.5 Hz) of ``centre`` over ``floor``, dB, and
-    its frequency."""
-    window = np.flatnonzero(np.abs(f - centre) <= max(tolerance * centre, 1.5))
-    i = window[np.argmax(S[window])]
-    return 10.0 * math.log10(S[i] / floor), f[i]
-
-
-def accelerometer(sim, samples, name):
-    return samples.accelerometers[:, sim.accelerometer_names.index(name)]
 
 
 # --- a healthy bearing is today's model ----------------------------------------------------------
@@ -105,7 +77,7 @@ def test_bad_fault_parameters_are_named(override, message):
 
 
 def test_faults_round_trip_and_default_to_healthy():
-    cfg = load_config(None, SPALL[0].format("outer_race").split() + [
+    cfg = load_config(None, runs.spall("outer_race")[:1] + [
         "bearings.right.faults.inner_waviness.orders:=[15, 17]",
         "bearings.right.faults.inner_waviness.amplitudes:=[1.0e-7, 2.0e-7]",
         "bearings.right.faults.inner_waviness.phases_deg:=[0.0, 90.0]", "faults.seed:=7"])
@@ -120,7 +92,7 @@ def test_faults_round_trip_and_default_to_healthy():
 def test_outer_race_spall_gives_bpfo_and_its_harmonics():
     """BPFO within 1 %, ≥ 10 dB above the median floor over 0-10 BPFO; 2×, 3× ≥ 6 dB; the
     band-passed kurtosis > 5."""
-    sim, s = simulate([p.format("outer_race") for p in SPALL] + SLIP, 10.0)
+    sim, s = simulate(runs.spall("outer_race") + SLIP, 10.0)
     freqs = frequencies(sim)
     fs = sim.sample_rate
     for name in ("left_x", "left_y"):
@@ -136,7 +108,7 @@ def test_outer_race_spall_gives_bpfo_and_its_harmonics():
 
 def test_inner_race_spall_gives_bpfi_with_shaft_sidebands():
     """Under a 200 N radial force: BPFI and BPFI ± f_s ≥ 6 dB above their local floor."""
-    sim, s = simulate([p.format("inner_race") for p in SPALL] + SLIP, 10.0,
+    sim, s = simulate(runs.spall("inner_race") + SLIP, 10.0,
                       wrench=(0.0, -200.0, 0.0, 0.0, 0.0))
     freqs = frequencies(sim)
     f, S = averaged_envelope(accelerometer(sim, s, "left_y"), sim.sample_rate)
@@ -147,7 +119,7 @@ def test_inner_race_spall_gives_bpfi_with_shaft_sidebands():
 
 
 def test_ball_spall_gives_twice_bsf_with_cage_sidebands():
-    sim, s = simulate([p.format("ball") for p in SPALL] + SLIP, 10.0)
+    sim, s = simulate(runs.spall("ball") + SLIP, 10.0)
     freqs = frequencies(sim)
     f, S = averaged_envelope(accelerometer(sim, s, "left_y"), sim.sample_rate)
     bands = fault_levels(f, S, freqs, tolerance=0.01).get("bsf").bands
@@ -176,7 +148,7 @@ def test_bpfo_line_converges_with_the_step():
     for rpm in (1000.0, 10000.0):
         lines = []
         for steps in (2, 8):
-            sim, s = simulate([p.format("outer_race") for p in SPALL] + SLIP + [
+            sim, s = simulate(runs.spall("outer_race") + SLIP + [
                 f"simulation.steps_per_sample:={steps}"], 3.0, rpm=rpm)
             f, S = averaged_envelope(accelerometer(sim, s, "left_y"), sim.sample_rate)
             lines.append(line_db(f, S, frequencies(sim, rpm).bpfo, 1.0)[0])
@@ -187,44 +159,12 @@ def test_spall_in_the_load_zone_lowers_the_load_direction_stiffness_at_bpfo():
     """K^cg_22 (vertical) drops while a ball is over the spall: its BPFO line stands far above
     the healthy bearing's (whose balls are all preloaded, so its varying compliance barely
     reaches K22) and its minimum falls by more than 5 %."""
-    def k22(overrides):
-        cfg = load_config(None, list(overrides))
-        sim = Simulator(cfg)
-        fs = cfg.simulation.sample_rate
-        sim.run(int(0.2 * fs))
-        k = sim.run(int(2.0 * fs), matrices_every=8).stiffness[:, 1, 1]
-        f = np.fft.rfftfreq(k.size, 8.0 / fs)
-        amplitude = np.abs(np.fft.rfft((k - k.mean()) * np.hanning(k.size)))
-        return k.min(), line_db(f, amplitude ** 2, frequencies(sim).bpfo, 1.0)[0]
-
-    healthy_min, healthy_line = k22([])
-    spall_min, spall_line = k22([p.format("outer_race") for p in SPALL])
-    assert spall_line - healthy_line >= 40.0  # dB of K22's power at BPFO
-    assert spall_min < 0.95 * healthy_min
+    healthy, spall = runs.k22_line([]), runs.k22_line(runs.spall("outer_race"))
+    assert spall.bpfo_db - healthy.bpfo_db >= 40.0  # dB of K22's power at BPFO
+    assert spall.minimum < 0.95 * healthy.minimum
 
 
 # --- waviness and ball diameters (Wardle's rules) ----------------------------------------------
-def strongest_line(overrides, component, seconds=2.0):
-    """The frequency (Hz) and amplitude of the strongest spectral line of the left bearing's
-    load component (0 x radial, 2 z axial) without gravity and unbalance (the healthy bearing
-    then has none), and the simulator."""
-    cfg = load_config(None, ["rotor.gravity:=[0.0, 0.0, 0.0]", "rotor.eccentricity_a:=0.0",
-                             "rotor.eccentricity_b:=0.0"] + list(overrides))
-    sim = Simulator(cfg)
-    fs = cfg.simulation.sample_rate
-    sim.run(int(0.2 * fs))
-    x = sim.run(int(seconds * fs)).bearing_loads[:, 0, component]
-    amplitude = np.abs(np.fft.rfft((x - x.mean()) * np.hanning(x.size)))
-    f = np.fft.rfftfreq(x.size, 1.0 / fs)
-    i = int(np.argmax(amplitude))
-    return f[i], amplitude[i], amplitude, f, sim
-
-
-def waviness(race, order):
-    key = f"bearings.left.faults.{race}_waviness"
-    return [f"{key}.orders:=[{order}]", f"{key}.amplitudes:=[1.0e-7]", f"{key}.phases_deg:=[30.0]"]
-
-
 @pytest.mark.parametrize("race, order, radial", [
     ("outer", 15, True), ("outer", 17, True), ("outer", 16, False),
     ("inner", 15, True), ("inner", 17, True), ("inner", 16, False)])
@@ -232,22 +172,21 @@ def test_waviness_follows_wardles_rules(race, order, radial):
     """Nb = 16 balls. Outer race: order Nb ± 1 → radial vibration at Nb f_c, order Nb → axial
     at Nb f_c. Inner race: order Nb ∓ 1 → radial at Nb (f_s − f_c) ∓ f_s, order Nb → axial at
     Nb (f_s − f_c). The other direction stays (nearly) silent at that frequency."""
-    _, _, _, _, sim = strongest_line([], 0, 0.01)
-    fr = sim.rotor.bearings[0].operating_frequencies(1000.0)
+    spectra = runs.load_spectra(runs.waviness(race, order))  # without gravity and unbalance
+    fr = spectra.simulator.rotor.bearings[0].operating_frequencies(1000.0)
     expected = fr.bpfo if race == "outer" else fr.bpfi + (order - 16) * fr.shaft
-    peak, level, _, _, _ = strongest_line(waviness(race, order), 0 if radial else 2)
+    peak, level = spectra.strongest(0 if radial else 2)
     assert abs(peak - expected) <= 0.01 * expected, (peak, expected)
-    _, _, other, f, _ = strongest_line(waviness(race, order), 2 if radial else 0)
-    assert other[np.argmin(np.abs(f - peak))] < 0.01 * level
+    assert spectra.at(2 if radial else 0, peak) < 0.01 * level
 
 
 def test_ball_diameter_deviations_give_lines_at_multiples_of_the_cage_frequency():
     """Every line of the radial load (≥ 5 % of the strongest) is a multiple k f_c: within half
     a bin plus 0.1 % (f_c at α_p here, the simulated cage turns at the free angle's rate, 0.05 %
     slower)."""
-    peak, level, amplitude, f, sim = strongest_line(
-        ["bearings.left.faults.ball_diameter_std:=1.0e-6"], 0)
-    f_c = sim.rotor.bearings[0].operating_frequencies(1000.0).cage
+    spectra = runs.load_spectra(["bearings.left.faults.ball_diameter_std:=1.0e-6"])
+    f, amplitude, (_, level) = spectra.f, spectra.amplitudes[:, 0], spectra.strongest(0)
+    f_c = spectra.simulator.rotor.bearings[0].operating_frequencies(1000.0).cage
     lines = signal.find_peaks(amplitude, height=0.05 * level)[0]
     assert lines.size >= 2
     for i in lines:
@@ -291,7 +230,7 @@ def test_faults_set_while_running_take_effect_at_the_next_sample():
     running, healthy = Simulator(cfg), Simulator(cfg)
     for sim in (running, healthy):
         sim.run(2560)
-    faulty = load_config(None, [p.format("outer_race") for p in SPALL])
+    faulty = load_config(None, runs.spall("outer_race"))
     running.set_faults(faulty)
     a, b = running.run(2560), healthy.run(2560)
     np.testing.assert_array_equal(a.q[0], b.q[0])  # the state runs on

@@ -1,7 +1,8 @@
 """The paper reproduction: the result objects of ``rotor_bearing_sim.reproduction`` against the
 paper's numbers (``reproduction.paper``) and statements, the general studies of
-``model.studies`` against closed forms, and ``spindle_reproduce`` writing its report (short
-runs only; the full report is ``spindle_reproduce --out DIR``)."""
+``model.studies`` against closed forms, the fault section against the theory's fault
+frequencies, and ``spindle_reproduce`` writing its report (short runs only; the full report is
+``spindle_reproduce --out DIR``)."""
 import math
 import subprocess
 import sys
@@ -10,9 +11,11 @@ import numpy as np
 import pytest
 
 from rotor_bearing_sim.cli import spindle_reproduce
+from rotor_bearing_sim.config import load_config
 from rotor_bearing_sim.model import Rotor, modal_analysis, studies
 from rotor_bearing_sim.model.spectra import amplitude_spectrum
-from rotor_bearing_sim.reproduction import cases, items, paper
+from rotor_bearing_sim.monitoring import FaultFrequencies
+from rotor_bearing_sim.reproduction import cases, fault_signatures, items, paper
 
 
 def test_the_library_imports_neither_ros_nor_matplotlib():
@@ -257,3 +260,122 @@ def test_bad_arguments_exit_2(tmp_path, capsys):
     afile.write_text("")
     assert spindle_reproduce.main(["--out", str(afile)]) == 2
     assert "not a directory" in capsys.readouterr().err
+
+
+# --- bearing faults ------------------------------------------------------------------------------
+@pytest.fixture(scope="module")
+def fault_report():
+    """The fault section, cheap: the envelope cases keep the report's 10 s (about 1 s of
+    computing each), the healthy case runs 2 seeds instead of 20, the waviness and K22 runs
+    1 s instead of 2."""
+    return fault_signatures.faults(seeds=2, load_record=1.0)
+
+
+@pytest.fixture(scope="module")
+def theory():
+    """BPFO, BPFI, BSF, f_c of the default spindle's left bearing at 1000 rpm from the textbook
+    formulas (Randall & Antoni 2011) at the operating contact angle α_p."""
+    cfg = load_config()
+    bearing = cfg.bearings[0]
+    alpha_p = Rotor(cfg).bearings[0].preload_contact_angle
+    return FaultFrequencies.from_geometry(1000.0 / 60.0, bearing.ball_count,
+                                          bearing.ball_diameter, bearing.pitch_diameter, alpha_p)
+
+
+def peak_db(case, centre, floor, tolerance=0.01):
+    """The largest bin within ± tolerance of ``centre`` over ``floor`` (dB) and its frequency."""
+    f, S = case.analysis.spectrum.f, case.analysis.spectrum.S
+    window = np.abs(f - centre) <= tolerance * centre
+    i = np.flatnonzero(window)[np.argmax(S[window])]
+    return 10.0 * math.log10(S[i] / floor), f[i]
+
+
+def test_fault_cases_use_the_operating_contact_angle(fault_report, theory):
+    assert list(fault_report.cases) == ["healthy", "outer_race", "inner_race", "ball"]
+    for case in fault_report.cases.values():
+        got = case.frequencies
+        for name in ("f_s", "f_c", "bpfo", "bpfi", "bsf"):
+            assert getattr(got, name) == pytest.approx(getattr(theory, name), rel=1e-12), name
+        lo, hi = case.analysis.band_hz  # the kurtogram's band lies above every fault band
+        assert lo >= 3 * theory.bpfi + theory.f_s and hi - lo >= 3 * theory.bpfi + theory.f_s
+
+
+def test_outer_race_spall_envelope_has_bpfo_and_harmonics(fault_report, theory):
+    """A peak at BPFO within 1 % of theory, ≥ 10 dB over the median floor of 0-10 BPFO;
+    2×, 3× BPFO ≥ 6 dB; the band-passed signal impulsive (kurtosis > 5); the monitor names
+    the outer race."""
+    case = fault_report.cases["outer_race"]
+    f, S = case.analysis.spectrum.f, case.analysis.spectrum.S
+    floor = np.median(S[(f > 0.0) & (f <= 10.0 * theory.bpfo)])
+    level, peak = peak_db(case, theory.bpfo, floor)
+    assert abs(peak - theory.bpfo) <= 0.01 * theory.bpfo and level >= 10.0
+    for k in (2, 3):
+        assert peak_db(case, k * theory.bpfo, floor)[0] >= 6.0, k
+    assert case.kurtosis > 5.0
+    assert case.analysis.assessment.fault == "bpfo"
+    assert case.check.passed
+
+
+def test_inner_race_spall_envelope_has_bpfi_with_shaft_sidebands(fault_report, theory):
+    case = fault_report.cases["inner_race"]
+    bands = case.analysis.levels["bpfi"].bands[:3]
+    for band, centre in zip(bands, (theory.bpfi, theory.bpfi - theory.f_s,
+                                    theory.bpfi + theory.f_s)):
+        assert band.centre_hz == pytest.approx(centre, rel=1e-9)
+        assert abs(band.peak_hz - centre) <= 0.01 * centre and band.level_db >= 6.0, band
+    assert case.kurtosis > 5.0 and case.analysis.assessment.fault == "bpfi"
+
+
+def test_ball_spall_envelope_has_twice_bsf_with_cage_sidebands(fault_report, theory):
+    """2×BSF within 1 % and above the monitor's warning level; its ±f_c sidebands ≥ 6 dB
+    without pre-whitening (the pre-whitened spectrum keeps them only a few dB up)."""
+    case = fault_report.cases["ball"]
+    carrier = case.analysis.levels["bsf"].bands[0]
+    assert abs(carrier.peak_hz - 2.0 * theory.bsf) <= 0.02 * theory.bsf
+    assert carrier.level_db >= 12.0 and case.analysis.assessment.fault == "bsf"
+    plain = case.plain.levels["bsf"].bands[:3]
+    for band, centre in zip(plain, (2.0 * theory.bsf, 2.0 * theory.bsf - theory.f_c,
+                                    2.0 * theory.bsf + theory.f_c)):
+        assert abs(band.peak_hz - centre) <= 0.01 * centre and band.level_db >= 6.0, band
+
+
+def test_healthy_bearing_is_gaussian_and_raises_no_warning(fault_report):
+    case = fault_report.cases["healthy"]
+    assert abs(case.kurtosis - 3.0) <= 0.5 and case.analysis.assessment.status == "OK"
+    seeds = fault_report.healthy
+    assert seeds.seeds == (0, 1) and seeds.status == ("OK", "OK")
+    assert np.all(np.abs(seeds.kurtosis - 3.0) <= 0.5)
+    assert np.all(seeds.max_db < 12.0)
+
+
+def test_waviness_rows_follow_wardles_rules(fault_report, theory):
+    """Outer race, order Nb ± 1 (radial) and Nb (axial): Nb f_c; inner race, order Nb ∓ 1:
+    BPFI ∓ f_s (radial), Nb: BPFI (axial); the other direction silent there; ball diameters:
+    a multiple of f_c (1 s records: 1 Hz bins)."""
+    rows = fault_report.waviness
+    assert len(rows) == len(fault_signatures.WAVINESS_CASES) + 1
+    for row, (race, order, radial) in zip(rows, fault_signatures.WAVINESS_CASES):
+        want = theory.bpfo if race == "outer" else theory.bpfi + (order - 16) * theory.f_s
+        assert row.direction == ("radial" if radial else "axial")
+        assert abs(row.found_hz - want) <= 0.01 * want and row.other_ratio < 0.01, row
+    ball = rows[-1]
+    k = round(ball.found_hz / theory.f_c)
+    assert k >= 1 and abs(ball.found_hz - k * theory.f_c) <= 0.5 + 1e-3 * ball.found_hz
+    assert all(r.passed for r in rows)
+
+
+def test_spall_lowers_k22_at_bpfo(fault_report):
+    k = fault_report.stiffness
+    assert k.ratio_db == pytest.approx(k.spall.bpfo_db - k.healthy.bpfo_db)
+    assert k.ratio_db >= 40.0 and k.spall.minimum < 0.95 * k.healthy.minimum
+    assert k.spall.peak_to_valley > 10.0 * k.healthy.peak_to_valley
+
+
+def test_fault_section_writes_markdown_and_figure(fault_report, tmp_path, theory):
+    sec = spindle_reproduce.write_faults(fault_report, str(tmp_path))
+    assert sec.checks == fault_report.checks
+    text = "\n".join(sec.body)
+    assert f"BPFO = {theory.bpfo:.2f} Hz" in text and "| 2×BSF + f_c |" in text
+    assert (tmp_path / "faults_envelope.png").stat().st_size > 20000
+    args = spindle_reproduce.build_parser().parse_args(["--out", "x", "--only", "faults"])
+    assert args.only == ["faults"]

@@ -4,7 +4,8 @@ tolerance or statement, and the arrays the figures need. Nothing here draws or p
 ``spindle_reproduce`` writes the report from these results.
 
 Items: :func:`tables` (Tables 8-10), :func:`fig6`, :func:`fig7` (with Table 5), :func:`fig8`,
-:func:`figs9_11`, :func:`figs12_13`, :func:`campbell`. Each takes an optional ``progress``
+:func:`figs9_11`, :func:`figs12_13`, :func:`campbell`, and the bearing faults
+(:func:`.fault_signatures.faults`). Each takes an optional ``progress``
 callback that receives one line per long step.
 """
 from __future__ import annotations
@@ -21,48 +22,16 @@ from ..model.bearing import CharacteristicFrequencies
 from ..model.dynamics import Simulator
 from ..model.rotor import shaft_speed
 from ..model.spectra import Peak, amplitude_spectrum, characteristic_lines, find_peaks, label_peaks
-from . import cases, paper
+from . import cases, fault_signatures, paper
+from .checks import Check, Comparison, held
 from .lines import Lines, levels
-from .text import fmt_pct, pct, plural, si
+from .text import fmt_pct, pct, si
 
 Progress = Callable[[str], None]
 
 
 def _quiet(_text: str) -> None:
     pass
-
-
-@dataclass(frozen=True)
-class Comparison:
-    """One number of ours beside the paper's: ``error_pct`` = 100 (ours − paper)/paper."""
-
-    name: str
-    paper: float
-    ours: float
-
-    @property
-    def error_pct(self) -> float:
-        return pct(self.ours, self.paper)
-
-
-@dataclass(frozen=True)
-class Check:
-    """A check against the paper: ``name`` (the paper's statement or quantity), ``paper``
-    (its value or 'yes', with the tolerance), ``ours`` (what we found, as text) and
-    ``passed`` (True / False; None where the paper gives nothing to compare)."""
-
-    name: str
-    paper: str
-    ours: str
-    passed: bool | None
-
-
-def _held(name: str, statements: tuple[Check, ...]) -> Check:
-    """The summary check of a list of statements: how many of those with a verdict hold."""
-    judged = [s for s in statements if s.passed is not None]
-    held = sum(bool(s.passed) for s in judged)
-    return Check(name, plural(len(judged), "statement"), f"{held} of {len(judged)} hold",
-                 held == len(judged))
 
 
 def _kinematics(cfg: SpindleConfig) -> CharacteristicFrequencies:
@@ -333,7 +302,7 @@ def fig8(progress: Progress = _quiet) -> Fig8Result:
         Check("frequencies rise, faster at low preload", "yes",
               f"d(bounce)/dP {slopes[0]:.2f} → {slopes[-1]:.3f} Hz/N",
               bool(np.all(slopes > 0) and slopes[-1] < slopes[0])))
-    return Fig8Result(sweeps, d_bounce, d_rock, statements, (_held("Fig 8 trends", statements),))
+    return Fig8Result(sweeps, d_bounce, d_rock, statements, (held("Fig 8 trends", statements),))
 
 
 # --- Figs 9-11 --------------------------------------------------------------------------------
@@ -419,7 +388,7 @@ def figs9_11(progress: Progress = _quiet, *, ball_counts=paper.RESPONSE_BALL_COU
                  for form, r in runs.items()}
         statements = _response_statements(nb, runs, spectra, orbit, ratio)
         out[nb] = ResponseCase(nb, runs, lines, f_max, spectra, orbit, ratio, statements,
-                               _held(f"Figs 9–11, Nb = {nb}", statements))
+                               held(f"Figs 9–11, Nb = {nb}", statements))
     return Figs9To11Result(out, tuple(c.check for c in out.values()))
 
 
@@ -573,7 +542,7 @@ def figs12_13(progress: Progress = _quiet, *, ball_counts=paper.RESPONSE_BALL_CO
         statements = tuple(rows)
         out[nb] = CuttingCase(number, nb, r, keep, k35, k, k_lines, k_max, k_dominant, z,
                               z_lines, z_max, f_axial, f_axial0, axial_peak, axial, from_peak,
-                              statements, _held(f"Fig {number}, Nb = {nb}", statements))
+                              statements, held(f"Fig {number}, Nb = {nb}", statements))
     return Figs12To13Result(out, cases.grinding_spindle().rotor.cutting_nose_position,
                             tuple(c.check for c in out.values()))
 
@@ -629,5 +598,5 @@ def campbell(progress: Progress = _quiet) -> CampbellResult:
 #: the items in report order: name → function
 ITEMS: dict[str, Callable[..., object]] = {
     "tables": tables, "fig6": fig6, "fig7": fig7, "fig8": fig8, "figs9-11": figs9_11,
-    "figs12-13": figs12_13, "campbell": campbell,
+    "figs12-13": figs12_13, "campbell": campbell, "faults": fault_signatures.faults,
 }
