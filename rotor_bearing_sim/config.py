@@ -23,6 +23,7 @@ from . import schema
 from .schema import (  # noqa: F401
     ROS_BUILTIN_PARAMETERS,
     ConfigError,
+    ListSpec,
     ParamSpec,
     flatten,
     load_yaml,
@@ -125,33 +126,6 @@ BEARING_SPECS: tuple[ParamSpec, ...] = (
     _P("damping", float, 40.0, "N·s/m", "viscous damping per ball contact C_v (Eq 55)", 0.0,
        1e8),
 )
-
-
-@dataclass(frozen=True)
-class ListSpec(ParamSpec):
-    """A list parameter of one item type (``int`` or ``float``: a ROS 2 integer or double
-    array), of any length; ``low``/``high`` bound every item."""
-
-    item: type = float
-
-    def allowed(self) -> str:
-        what = "integers" if self.item is int else "numbers"
-        lo = "-inf" if self.low is None else f"{self.low:g}"
-        hi = "inf" if self.high is None else f"{self.high:g}"
-        return f"a list of {what}, each in [{lo}, {hi}]"
-
-    def check(self, name: str, value: Any) -> tuple:
-        items = value if isinstance(value, (list, tuple)) else None
-        if items is None or not all(isinstance(v, (int, float)) and not isinstance(v, bool)
-                                    and math.isfinite(v) for v in items):
-            raise ConfigError(f"parameter '{name}' = {value!r}: must be {self.allowed()}")
-        if self.item is int and not all(float(v).is_integer() for v in items):
-            raise ConfigError(f"parameter '{name}' = {value!r}: must be {self.allowed()}")
-        vals = tuple(self.item(v) for v in items)
-        if any((self.low is not None and v < self.low) or (self.high is not None and v > self.high)
-               for v in vals):
-            raise ConfigError(f"parameter '{name}' = {value!r}: must be {self.allowed()}")
-        return vals
 
 
 SPALL_PROFILES = ("rectangular", "half_sine")
@@ -326,6 +300,125 @@ def fault_parameters(name: str, faults: BearingFaults) -> dict[str, Any]:
     return out
 
 
+# --- housing accelerometers ------------------------------------------------------------------
+SENSOR_DIRECTIONS = ("x", "y", "z")
+SENSOR_PREFIX = "sensors.accelerometers"
+
+
+@dataclass(frozen=True)
+class AccelerometerConfig:
+    """One housing accelerometer (CONVENTIONS.md, "Faults and sensors"): on the housing of
+    bearing ``bearing``, along ``direction`` (x, y, z of X_s Y_s Z_s); the housing is a linear
+    single-DOF resonator m_h ẍ_h + c_h ẋ_h + k_h x_h = F^b_d(t) − F^b_d(0) of resonance
+    ``natural_frequency`` f_h (Hz), ``damping_ratio`` ζ_h and modal ``mass`` m_h (kg), driven
+    by the bearing's load on its outer ring; the sensor reads ẍ_h (m/s²) plus Gaussian noise of
+    ``noise_rms`` (m/s², seeded by ``faults.seed``). The housing does not act back on the rotor.
+
+    Defaults: a housing resonance at 4 kHz with ζ_h = 0.05 and 1 kg. Bearing impacts excite
+    housing and transducer resonances of a few kHz to tens of kHz (McFadden & Smith, J. Sound
+    Vib. 96 (1984) 69-82; Randall & Antoni, MSSP 25 (2011) 485-520, §2); bolted housings have
+    damping ratios of a few per cent. 4 kHz lies well below the output Nyquist frequency
+    (12.8 kHz at 25.6 kHz) and is resolved by the 51.2 kHz RK4 step (ω_h h = 0.49). The noise,
+    0.05 m/s² rms, is a piezoelectric accelerometer's broadband floor with some machine
+    background."""
+
+    name: str
+    bearing: str
+    direction: str
+    natural_frequency: float = 4000.0
+    damping_ratio: float = 0.05
+    mass: float = 1.0
+    noise_rms: float = 0.05
+
+    @property
+    def stiffness(self) -> float:
+        """k_h = m_h (2π f_h)², N/m."""
+        return self.mass * (2.0 * math.pi * self.natural_frequency) ** 2
+
+    @property
+    def damping(self) -> float:
+        """c_h = 2 ζ_h √(k_h m_h), N·s/m."""
+        return 2.0 * self.damping_ratio * math.sqrt(self.stiffness * self.mass)
+
+
+_SENSOR = AccelerometerConfig("", "", "x")
+#: per-sensor parameters ``sensors.accelerometers.<name>.<field>`` (read-only: they shape the
+#: ``accelerometers`` topic); ``bearing`` and ``direction`` have no default for a new name
+SENSOR_SPECS: tuple[ParamSpec, ...] = (
+    _P("bearing", str, None, "", "the bearing whose housing carries the sensor (one of "
+       "bearings.names)"),
+    _P("direction", str, None, "", "measuring axis (of X_s Y_s Z_s)",
+       choices=SENSOR_DIRECTIONS),
+    _P("natural_frequency", float, _SENSOR.natural_frequency, "Hz", "housing resonance f_h",
+       0.0, 1e6, low_open=True),
+    _P("damping_ratio", float, _SENSOR.damping_ratio, "", "housing damping ratio ζ_h", 0.0,
+       10.0, low_open=True),
+    _P("mass", float, _SENSOR.mass, "kg", "housing modal mass m_h", 0.0, 1e5, low_open=True),
+    _P("noise_rms", float, _SENSOR.noise_rms, "m/s²", "Gaussian measurement noise (seeded by "
+       "faults.seed)", 0.0, 1e6),
+)
+SENSOR_NAMES_SPEC = _P(f"{SENSOR_PREFIX}.names", list, None, "", "housing accelerometer "
+                       f"names; each has {SENSOR_PREFIX}.<name>.<field> parameters (default: "
+                       "<bearing>_x and <bearing>_y for every bearing)", forbid=".,",
+                       noun="sensor names")
+
+
+def default_accelerometers(bearing_names: Sequence[str]) -> tuple[AccelerometerConfig, ...]:
+    """One ``x`` and one ``y`` sensor per bearing, named ``<bearing>_x``, ``<bearing>_y``."""
+    return tuple(AccelerometerConfig(f"{b}_{d}", b, d) for b in bearing_names for d in "xy")
+
+
+def sensor_specs(sensor_names: Sequence[str] | None, bearing_names: Sequence[str]
+                 ) -> list[ParamSpec]:
+    """The sensor parameters with full dotted names and defaults: ``sensor_names`` None means
+    the default sensors of ``bearing_names`` (whose bearing and direction are defaults too)."""
+    defaults = {s.name: s for s in default_accelerometers(bearing_names)}
+    names = list(defaults) if sensor_names is None else list(sensor_names)
+    out = [replace(SENSOR_NAMES_SPEC, default=list(defaults) if sensor_names is None else None)]
+    for n in names:
+        base = defaults.get(n) if sensor_names is None else None
+        out += [replace(s, name=f"{SENSOR_PREFIX}.{n}.{s.name}",
+                        default=getattr(base, s.name) if base is not None else s.default)
+                for s in SENSOR_SPECS]
+    return out
+
+
+def _sensor_field_spec(name: str) -> ParamSpec | None:
+    """The spec of a ``sensors.accelerometers.<sensor>.<field>`` name (any sensor)."""
+    prefix, _, rest = name.partition(SENSOR_PREFIX + ".")
+    sensor, _, fld = rest.rpartition(".")
+    if prefix or not sensor:
+        return None
+    return next((replace(s, name=name) for s in SENSOR_SPECS if s.name == fld), None)
+
+
+def _accelerometers(vals: Mapping[str, Any], bearing_names: Sequence[str]
+                    ) -> tuple[AccelerometerConfig, ...]:
+    """The validated sensors of the flat values (``names`` absent: the defaults)."""
+    key = SENSOR_NAMES_SPEC.name
+    names = vals.get(key)
+    specs = sensor_specs(None if names is None else [str(n) for n in names], bearing_names)
+    out, kw = [], {}
+    for spec in specs[1:]:
+        sensor, fld = spec.name[len(SENSOR_PREFIX) + 1:].rsplit(".", 1)
+        if spec.name in vals:
+            kw[fld] = vals[spec.name]
+        elif spec.default is None:
+            raise ConfigError(f"parameter '{spec.name}' is missing: every sensor in {key} "
+                              "needs one, " + ("one of bearings.names " + repr(list(bearing_names))
+                                               if fld == "bearing" else spec.allowed()))
+        else:
+            kw[fld] = spec.default
+        if fld == SENSOR_SPECS[-1].name:
+            if kw["bearing"] not in bearing_names:
+                raise ConfigError(f"parameter '{SENSOR_PREFIX}.{sensor}.bearing' = "
+                                  f"{kw['bearing']!r}: must be one of bearings.names "
+                                  f"{list(bearing_names)!r}")
+            out.append(AccelerometerConfig(name=sensor, **kw))
+            kw = {}
+    return tuple(out)
+
+
 # --- the typed configuration -----------------------------------------------------------------
 @dataclass(frozen=True)
 class BearingConfig:
@@ -417,6 +510,8 @@ class SpindleConfig:
     simulation: SimulationConfig = field(default_factory=SimulationConfig)
     twin: TwinConfig = field(default_factory=TwinConfig)
     faults: FaultSettings = field(default_factory=FaultSettings)
+    sensors: tuple[AccelerometerConfig, ...] = default_accelerometers(
+        [b.name for b in _default_bearings()])
 
     def bearing(self, name: str) -> BearingConfig:
         for b in self.bearings:
@@ -431,6 +526,11 @@ class SpindleConfig:
         flat.update(overrides)
         return parse_parameters(flat)
 
+
+#: where :func:`to_yaml` puts the characteristic frequencies, and their keys: the contact
+#: angle used (deg; the operating angle α_p), f_s, f_c (= FTF), BPFO, BPFI, BSF (Hz)
+FREQUENCIES_PREFIX = "characteristic_frequencies"
+FREQUENCY_KEYS = ("contact_angle_deg", "f_s", "f_c", "bpfo", "bpfi", "bsf")
 
 _SECTIONS = {"rotor": "rotor", "model": "model", "simulation": "simulation",
              "faults": "faults"}
@@ -460,10 +560,12 @@ def bearing_spec(field_name: str) -> ParamSpec | None:
     return None
 
 
-def specs_for(names: Sequence[str], named: bool = False) -> list[ParamSpec]:
-    """Every parameter spec (global and per bearing) for the given bearing names, with full
-    dotted names and the defaults of the embedded configuration. ``named``: the configuration
-    gives ``bearings.names`` itself, so no bearing has a default position."""
+def specs_for(names: Sequence[str], named: bool = False,
+              sensor_names: Sequence[str] | None = None) -> list[ParamSpec]:
+    """Every parameter spec (global, per bearing with its faults, per sensor) for the given
+    bearing and sensor names (None: the default sensors), with full dotted names and the
+    defaults of the embedded configuration. ``named``: the configuration gives
+    ``bearings.names`` itself, so no bearing has a default position."""
     out = list(GLOBAL_SPECS)
     defaults = {b.name: b for b in _default_bearings()}
     for n in names:
@@ -473,12 +575,17 @@ def specs_for(names: Sequence[str], named: bool = False) -> list[ParamSpec]:
             if named and s.name == "position":
                 default = None
             out.append(replace(s, name=f"bearings.{n}.{s.name}", default=default))
-    return out
+        out += [replace(s, name=f"bearings.{n}.{s.name}") for s in FAULT_SPECS]
+    return out + sensor_specs(sensor_names, names)
 
 
 def validate_parameter(name: str, value: Any, bearing_names: Sequence[str]) -> Any:
     """Check one flat parameter; returns its normalised value or raises ConfigError."""
     spec = global_spec(name)
+    if name == SENSOR_NAMES_SPEC.name:
+        spec = SENSOR_NAMES_SPEC
+    elif spec is None and name.startswith(SENSOR_PREFIX + "."):
+        spec = _sensor_field_spec(name)
     if spec is None and name.startswith("bearings."):
         parts = name.split(".")
         if len(parts) >= 3 and parts[1] in bearing_names:
@@ -489,7 +596,7 @@ def validate_parameter(name: str, value: Any, bearing_names: Sequence[str]) -> A
             raise ConfigError(f"unknown parameter '{name}': '{parts[1]}' is not in "
                               f"bearings.names {list(bearing_names)!r}")
         raise ConfigError(f"unknown parameter '{name}'")
-    return spec.check(name, value) if isinstance(spec, ListSpec) else _check(spec, name, value)
+    return _check(spec, name, value)
 
 
 def parse_parameters(params: Mapping[str, Any]) -> SpindleConfig:
@@ -500,7 +607,8 @@ def parse_parameters(params: Mapping[str, Any]) -> SpindleConfig:
     embedded default's bearings, when ``bearings.names`` is absent, keep their positions).
     """
     params = {k: v for k, v in params.items()
-              if k not in ROS_BUILTIN_PARAMETERS and not k.startswith("qos_overrides.")}
+              if k not in ROS_BUILTIN_PARAMETERS and not k.startswith("qos_overrides.")
+              and not k.startswith(FREQUENCIES_PREFIX + ".")}
     names = params.get("bearings.names", list(GLOBAL_SPECS[-1].default))
     names = _check(_schema_spec("bearings.names"), "bearings.names", names)
     vals = {k: validate_parameter(k, v, names) for k, v in params.items()}
@@ -542,6 +650,7 @@ def parse_parameters(params: Mapping[str, Any]) -> SpindleConfig:
         simulation=section(SimulationConfig, "simulation"),
         faults=section(FaultSettings, "faults"),
         twin=TwinConfig(**{n: get(n) for n in _TWIN}),
+        sensors=_accelerometers(vals, names),
     )
     if cfg.model.coupling == "diagonal" and cfg.model.contact_model == "nonlinear":
         raise ConfigError("parameter 'model.coupling' = 'diagonal': needs "
@@ -619,13 +728,42 @@ def to_parameters(cfg: SpindleConfig) -> dict[str, Any]:
                 flat[f"bearings.{b.name}.{f.name}"] = getattr(b, f.name)
         if b.faults != BearingFaults():  # a healthy bearing's parameters are the defaults
             flat.update(fault_parameters(b.name, b.faults))
+    flat[SENSOR_NAMES_SPEC.name] = [a.name for a in cfg.sensors]
+    for a in cfg.sensors:
+        for f in fields(a):
+            if f.name != "name":
+                flat[f"{SENSOR_PREFIX}.{a.name}.{f.name}"] = getattr(a, f.name)
     return flat
 
 
-def to_yaml(cfg: SpindleConfig, node_name: str = NODE_NAME) -> str:
-    """``cfg`` as a ROS 2 parameters file (what the node publishes on ``spindle_config``)."""
-    doc = {node_name: {"ros__parameters": unflatten(to_parameters(cfg))}}
-    return yaml.safe_dump(doc, sort_keys=False)
+def to_yaml(cfg: SpindleConfig, node_name: str = NODE_NAME,
+            frequencies: Mapping[str, Mapping[str, float]] | None = None) -> str:
+    """``cfg`` as a ROS 2 parameters file (what the node publishes on ``spindle_config``), with
+    the bearings' characteristic ``frequencies`` ({bearing: {key: value}}, keys
+    :data:`FREQUENCY_KEYS`) under ``characteristic_frequencies`` if given: derived values for
+    subscribers, ignored when the file is read back."""
+    flat = to_parameters(cfg)
+    for bearing, values in (frequencies or {}).items():
+        flat.update({f"{FREQUENCIES_PREFIX}.{bearing}.{k}": float(values[k])
+                     for k in FREQUENCY_KEYS})
+    return schema.dump_yaml({node_name: {"ros__parameters": unflatten(flat)}})
+
+
+def frequencies_from_yaml(text: str, node_name: str = NODE_NAME) -> dict[str, dict[str, float]]:
+    """The ``characteristic_frequencies`` of a :func:`to_yaml` text ({bearing: {key: value}},
+    keys :data:`FREQUENCY_KEYS`; {} if it has none). ConfigError if the text is not one."""
+    try:
+        doc = load_yaml(text)
+    except yaml.YAMLError as e:
+        raise ConfigError(f"configuration text is not valid YAML: {e}") from None
+    flat = params_from_document(doc, "configuration text", node_name)
+    out: dict[str, dict[str, float]] = {}
+    for name, value in flat.items():
+        if name.startswith(FREQUENCIES_PREFIX + "."):
+            bearing, _, key = name[len(FREQUENCIES_PREFIX) + 1:].rpartition(".")
+            if key in FREQUENCY_KEYS:
+                out.setdefault(bearing, {})[key] = float(value)
+    return out
 
 
 def config_from_yaml(text: str, node_name: str = NODE_NAME) -> SpindleConfig:

@@ -24,6 +24,7 @@ POSE = "mass_center/pose"
 ACCELERATION = "mass_center/acceleration"
 BEARING_LOADS = "bearing_loads"
 STIFFNESS_SAMPLES = "stiffness/samples"
+ACCELEROMETERS = "accelerometers"
 STIFFNESS = "stiffness"
 DAMPING = "damping"
 POSE_STAMPED = "mass_center/pose_stamped"
@@ -33,12 +34,12 @@ DIAGNOSTICS = "/diagnostics"
 CLOCK = "/clock"
 
 #: sample-array topics (every output sample, in order)
-SAMPLE_TOPICS = (POSE, ACCELERATION, BEARING_LOADS, STIFFNESS_SAMPLES)
+SAMPLE_TOPICS = (POSE, ACCELERATION, BEARING_LOADS, STIFFNESS_SAMPLES, ACCELEROMETERS)
 #: matrix topics (the latest K^cg, D^cg)
 MATRIX_TOPICS = (STIFFNESS, DAMPING)
 #: everything the twin publishes or takes, as a recorder records it by default
 TWIN_TOPICS = (POSE, ACCELERATION, POSE_STAMPED, BEARING_LOADS, STIFFNESS, STIFFNESS_SAMPLES,
-               DAMPING, CUTTING_FORCE, CONFIG, DIAGNOSTICS, CLOCK)
+               DAMPING, ACCELEROMETERS, CUTTING_FORCE, CONFIG, DIAGNOSTICS, CLOCK)
 #: the suffix of a matrix topic's series in the sample layout (``stiffness/samples``)
 SAMPLES_SUFFIX = "samples"
 
@@ -91,6 +92,15 @@ def column_unit(column: str) -> str:
     if len(column) == 3 and column[0] == "k" and all(c in "12345" for c in column[1:]):
         return matrix_unit(STIFFNESS, DOF_NAMES[int(column[1]) - 1], DOF_NAMES[int(column[2]) - 1])
     return LOAD_UNITS.get(column.rsplit(".", 1)[-1], "") if "." in column else ""
+
+
+def accelerometer_columns(names) -> str:
+    """``t,<sensor>,…`` for each housing accelerometer name, in order (readings in m/s²)."""
+    return "t," + ",".join(names)
+
+
+#: unit of every sensor column of ``ACCELEROMETERS``
+ACCELEROMETER_UNIT = "m/s²"
 
 
 def bearing_load_columns(names) -> str:

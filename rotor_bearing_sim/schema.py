@@ -29,20 +29,34 @@ class ConfigError(ValueError):
 
 
 class _Loader(yaml.SafeLoader):
-    """YAML 1.1 loader that also reads ``18e-6`` as a number, as the ROS 2 parameter parser
-    (YAML 1.2) does."""
+    """YAML 1.1 loader that reads scalars as the ROS 2 parameter parser does: ``18e-6`` is a
+    number, a bare ``y``/``Y`` is true and ``n``/``N`` false."""
+
+    bool_values = {**yaml.SafeLoader.bool_values, "y": True, "n": False}
 
 
-_Loader.yaml_implicit_resolvers = {k: list(v) for k, v in
-                                   yaml.SafeLoader.yaml_implicit_resolvers.items()}
-_Loader.add_implicit_resolver(
-    "tag:yaml.org,2002:float",
-    re.compile(r"^[-+]?(?:[0-9]+(?:\.[0-9]*)?|\.[0-9]+)(?:[eE][-+]?[0-9]+)?$"),
-    list("-+0123456789."))
+class _Dumper(yaml.SafeDumper):
+    """YAML writer that quotes every string the ROS 2 parameter parser would read as
+    something else (``'y'``, ``'18e-6'``)."""
+
+
+for _cls in (_Loader, _Dumper):
+    _cls.yaml_implicit_resolvers = {k: list(v) for k, v in
+                                    yaml.SafeLoader.yaml_implicit_resolvers.items()}
+    _cls.add_implicit_resolver(
+        "tag:yaml.org,2002:float",
+        re.compile(r"^[-+]?(?:[0-9]+(?:\.[0-9]*)?|\.[0-9]+)(?:[eE][-+]?[0-9]+)?$"),
+        list("-+0123456789."))
+    _cls.add_implicit_resolver("tag:yaml.org,2002:bool", re.compile(r"^[yYnN]$"), list("yYnN"))
 
 
 def load_yaml(stream):
     return yaml.load(stream, Loader=_Loader)  # noqa: S506 - a SafeLoader subclass
+
+
+def dump_yaml(doc: Any) -> str:
+    """``doc`` as YAML that the ROS 2 parameter parser reads back unchanged (keys in order)."""
+    return yaml.dump(doc, Dumper=_Dumper, sort_keys=False)
 
 
 @dataclass(frozen=True)
@@ -102,6 +116,33 @@ class ParamSpec:
         return None
 
 
+@dataclass(frozen=True)
+class ListSpec(ParamSpec):
+    """A list parameter of one item type (``int`` or ``float``: a ROS 2 integer or double
+    array), of any length; ``low``/``high`` bound every item."""
+
+    item: type = float
+
+    def allowed(self) -> str:
+        what = "integers" if self.item is int else "numbers"
+        lo = "-inf" if self.low is None else f"{self.low:g}"
+        hi = "inf" if self.high is None else f"{self.high:g}"
+        return f"a list of {what}, each in [{lo}, {hi}]"
+
+    def check_value(self, name: str, value: Any) -> tuple:
+        items = value if isinstance(value, (list, tuple)) else None
+        if items is None or not all(isinstance(v, (int, float)) and not isinstance(v, bool)
+                                    and math.isfinite(v) for v in items):
+            raise ConfigError(f"parameter '{name}' = {value!r}: must be {self.allowed()}")
+        if self.item is int and not all(float(v).is_integer() for v in items):
+            raise ConfigError(f"parameter '{name}' = {value!r}: must be {self.allowed()}")
+        vals = tuple(self.item(v) for v in items)
+        if any((self.low is not None and v < self.low) or (self.high is not None and v > self.high)
+               for v in vals):
+            raise ConfigError(f"parameter '{name}' = {value!r}: must be {self.allowed()}")
+        return vals
+
+
 def coerce(spec: ParamSpec, value: Any) -> Any:
     """``value`` in the type ``spec`` declares where that loses nothing: an integer for a float
     (and integers in a list of numbers) becomes a float, a lone string for a list of strings a
@@ -111,6 +152,9 @@ def coerce(spec: ParamSpec, value: Any) -> Any:
 
     if spec.kind is float and integer(value):
         return float(value)
+    if isinstance(spec, ListSpec) and spec.item is float and isinstance(value, (list, tuple)) \
+            and all(integer(v) or isinstance(v, float) for v in value):
+        return [float(v) for v in value]
     if spec.kind is list and spec.length and isinstance(value, (list, tuple)) \
             and all(integer(v) or isinstance(v, float) for v in value):
         return [float(v) for v in value]
@@ -125,11 +169,15 @@ def check(spec: ParamSpec, name: str, value: Any) -> Any:
         return ConfigError(f"parameter '{name}' = {value!r}: must be {spec.allowed()}"
                            + (f" ({why})" if why else ""))
 
+    if isinstance(spec, ListSpec):
+        return spec.check_value(name, value)
     if spec.kind is bool:
         if isinstance(value, bool):
             return value
         raise bad()
     if spec.kind is str:
+        if isinstance(value, bool) and spec.choices:
+            raise bad("a bare y or n in YAML is true or false: quote it")
         if not isinstance(value, str) or (spec.choices and value not in spec.choices):
             raise bad()
         return value

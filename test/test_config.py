@@ -175,3 +175,35 @@ def test_unreadable_files_give_one_line(tmp_path, content):
     with pytest.raises(ConfigError, match=re.escape(f"parameters file '{path}' is not")) as err:
         load_config(path)
     assert "\n" not in str(err.value)
+
+
+def test_characteristic_frequencies_ride_along_in_the_config_text_and_are_ignored_on_reading():
+    """to_yaml's characteristic_frequencies block (spindle_config) reads back with
+    frequencies_from_yaml, and parse_parameters ignores it (derived values); the block is the
+    closed form of CONVENTIONS.md at the operating contact angle α_p."""
+    import math
+
+    from rotor_bearing_sim.config import config_from_yaml, frequencies_from_yaml, to_yaml
+    from rotor_bearing_sim.model import Rotor
+
+    cfg = load_config()
+    rotor = Rotor(cfg)
+    freqs = rotor.operating_frequencies(1200.0)
+    text = to_yaml(cfg, frequencies=freqs)
+    assert config_from_yaml(text) == cfg
+    back = frequencies_from_yaml(text)
+    assert back.keys() == freqs.keys()
+    assert all(back[b] == pytest.approx(freqs[b]) for b in freqs)
+    assert frequencies_from_yaml(to_yaml(cfg)) == {}
+    b = cfg.bearing("left")
+    alpha = rotor.bearings[0].preload_contact_angle
+    assert alpha > math.radians(b.contact_angle_deg)  # preloaded: larger than α_o
+    g = b.ball_diameter * math.cos(alpha) / b.pitch_diameter
+    f_s = 20.0
+    left = freqs["left"]
+    assert left["contact_angle_deg"] == pytest.approx(math.degrees(alpha))
+    assert left["f_c"] == pytest.approx(f_s / 2 * (1 - g))
+    assert left["bpfo"] == pytest.approx(16 * f_s / 2 * (1 - g))
+    assert left["bpfi"] == pytest.approx(16 * f_s / 2 * (1 + g))
+    assert left["bsf"] == pytest.approx(b.pitch_diameter / (2 * b.ball_diameter) * f_s
+                                        * (1 - g * g))

@@ -7,13 +7,16 @@ import math
 import numpy as np
 import pytest
 
-from rotor_bearing_sim.config import ConfigError, load_config
-from rotor_bearing_sim.model.dynamics import Simulator
-from rotor_bearing_sim.model.sensors import (
+from rotor_bearing_sim.config import (
     AccelerometerConfig,
+    ConfigError,
+    config_from_yaml,
     default_accelerometers,
-    parse_accelerometers,
+    load_config,
+    parse_parameters,
+    to_yaml,
 )
+from rotor_bearing_sim.model.dynamics import Simulator
 
 QUIET = ["rotor.gravity:=[0.0, 0.0, 0.0]", "model.cage_rotation:=false"]
 
@@ -96,7 +99,7 @@ def test_noise_is_seeded_gaussian_of_the_given_rms():
 
 
 def test_defaults_are_an_x_and_a_y_sensor_per_bearing_in_the_khz_range():
-    sensors = parse_accelerometers({}, ["left", "right"])
+    sensors = parse_parameters({}).sensors
     assert sensors == default_accelerometers(["left", "right"])
     assert [(s.name, s.bearing, s.direction) for s in sensors] == [
         ("left_x", "left", "x"), ("left_y", "left", "y"), ("right_x", "right", "x"),
@@ -107,7 +110,8 @@ def test_defaults_are_an_x_and_a_y_sensor_per_bearing_in_the_khz_range():
 
 @pytest.mark.parametrize("flat, message", [
     ({"sensors.accelerometers.names": ["a"]},
-     "parameter 'sensors.accelerometers.a.bearing' is missing: must be one of left, right"),
+     "parameter 'sensors.accelerometers.a.bearing' is missing: every sensor in "
+     "sensors.accelerometers.names needs one, one of bearings.names ['left', 'right']"),
     ({"sensors.accelerometers.names": ["a"], "sensors.accelerometers.a.bearing": "middle",
       "sensors.accelerometers.a.direction": "x"},
      "parameter 'sensors.accelerometers.a.bearing' = 'middle'"),
@@ -118,5 +122,22 @@ def test_defaults_are_an_x_and_a_y_sensor_per_bearing_in_the_khz_range():
 ])
 def test_bad_sensor_parameters_are_named(flat, message):
     with pytest.raises(ConfigError) as err:
-        parse_accelerometers(flat, ["left", "right"])
+        parse_parameters(flat)
     assert message in str(err.value)
+
+
+def test_sensors_of_other_bearings_default_to_their_names_and_round_trip():
+    """Without sensors.accelerometers.names every bearing gets <name>_x and <name>_y; given
+    sensors survive the params-file round trip (what spindle_config carries)."""
+    cfg = parse_parameters({"bearings.names": ["a", "b"], "bearings.a.position": -0.1,
+                            "bearings.b.position": 0.1})
+    assert [(s.name, s.bearing, s.direction) for s in cfg.sensors] == [
+        ("a_x", "a", "x"), ("a_y", "a", "y"), ("b_x", "b", "x"), ("b_y", "b", "y")]
+    custom = load_config(None, ["sensors.accelerometers.names:=[ax]",
+                                "sensors.accelerometers.ax.bearing:=right",
+                                "sensors.accelerometers.ax.direction:=z",
+                                "sensors.accelerometers.ax.mass:=2"])
+    assert custom.sensors == (AccelerometerConfig("ax", "right", "z", mass=2.0),)
+    assert config_from_yaml(to_yaml(custom)) == custom
+    assert Simulator(custom).accelerometer_names == ("ax",)
+    assert Simulator(custom, accelerometers=()).accelerometer_names == ()

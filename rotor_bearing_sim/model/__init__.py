@@ -7,7 +7,7 @@ spectra. Import it in a notebook::
     modal_analysis(rotor, 1000.0).frequencies_hz
 
 Submodules: ``kernel`` (the compiled bearing force, with the faults' ball offsets),
-``faults`` (the kernel's fault tables, cage slip), ``sensors`` (housing accelerometers),
+``faults`` (the kernel's fault tables, cage slip),
 ``dynamics`` (``Simulator``, the RK4 integrator), ``spectra`` (amplitude spectra, peaks,
 characteristic lines), ``studies`` (the paper's sweeps: ``preload_sweep``,
 ``campbell_diagram``, ...).

@@ -15,9 +15,9 @@ q = 0 is the preloaded, externally unloaded state. The shaft angle φs = ∫Ωs 
 Bearing faults (``bearings.<name>.faults``) offset the balls' deformations in the kernel at every
 RK4 stage (:func:`.kernel.fault_offsets`); cage slip (a band-limited, seeded fraction ε of each
 cage's speed, :class:`.faults.CageSlip`) is integrated into the cage angles, ψc = (Ωc/Ωs) φs +
-∫ε Ωc dt. Housing accelerometers (:mod:`.sensors`) are single-DOF resonators m_h ẍ_h + c_h ẋ_h +
-k_h x_h = F^b_d − F^b_d(0), integrated in the same RK4 stages, each driven by its bearing's load
-of that stage; the housing does not act back on the rotor.
+∫ε Ωc dt. Housing accelerometers (``config.AccelerometerConfig``) are single-DOF resonators
+m_h ẍ_h + c_h ẋ_h + k_h x_h = F^b_d − F^b_d(0), integrated in the same RK4 stages, each driven
+by its bearing's load of that stage; the housing does not act back on the rotor.
 
 One call of :meth:`Simulator.run` advances a batch of output samples entirely in compiled code
 and writes every sample into preallocated arrays. The wrench and speed are held within a batch.
@@ -32,7 +32,7 @@ import numpy as np
 from numba import njit
 from numpy.typing import ArrayLike
 
-from ..config import BearingFaults, SpindleConfig
+from ..config import SENSOR_DIRECTIONS, AccelerometerConfig, BearingFaults, SpindleConfig
 from . import kernel
 from .equilibrium import quasi_linear_equilibrium, static_equilibrium
 from .faults import CageSlip
@@ -48,7 +48,6 @@ from .kernel import (
     to_bearing,
 )
 from .rotor import Rotor, shaft_speed
-from .sensors import DIRECTIONS, AccelerometerConfig
 
 # layout of the system vector
 S_INV_M = 0  # 5 entries: 1/m, 1/m, 1/m, 1/I_d, 1/I_d
@@ -62,7 +61,7 @@ S_MAXDEF = 11  # divergence bound on a ball deformation, m
 S_LOAD = 12  # 5 entries: constant generalised load (gravity, static force, wrench), N, N·m
 N_SYS = 17
 
-# layout of a housing sensor row (see .sensors)
+# layout of a housing sensor row (see config.AccelerometerConfig)
 H_BEARING = 0  # bearing index b
 H_DIRECTION = 1  # load component d: 0 x, 1 y, 2 z
 H_OMEGA2 = 2  # ω_h² = k_h/m_h, 1/s²
@@ -512,12 +511,13 @@ class Simulator:
     [Fx, Fy, Fz, Mx, My] (N, N·m, at the cutting nose).
 
     The bearings' faults come from the configuration (``bearings.<name>.faults``); the
-    housing ``accelerometers`` (:mod:`.sensors`; none by default) are integrated alongside
-    the rotor, their noise seeded by faults.seed; ``housing_state`` (n_s × 2) holds each
+    housing ``accelerometers`` (:class:`~rotor_bearing_sim.config.AccelerometerConfig`;
+    default the configuration's ``sensors``, ``()`` for none) are integrated alongside the
+    rotor, their noise seeded by faults.seed; ``housing_state`` (n_s × 2) holds each
     housing's x_h (m) and ẋ_h (m/s)."""
 
     def __init__(self, config: SpindleConfig, rotor: Rotor | None = None,
-                 accelerometers: Sequence[AccelerometerConfig] = ()):
+                 accelerometers: Sequence[AccelerometerConfig] | None = None):
         self.config = config
         self.rotor = rotor if rotor is not None else Rotor(config)
         r = self.rotor
@@ -537,7 +537,8 @@ class Simulator:
         self._use_faults(r)
         seed = config.faults.seed
         self._cage_phase = np.zeros(len(r.bearings))
-        self.accelerometers = tuple(accelerometers)
+        self.accelerometers = tuple(config.sensors if accelerometers is None
+                                    else accelerometers)
         self.accelerometer_names = tuple(a.name for a in self.accelerometers)
         self._sensors = self._sensor_table()
         self.housing_state = np.zeros((len(self.accelerometers), 2))
@@ -583,16 +584,16 @@ class Simulator:
             self._slip.fractions = fractions
 
     def set_faults(self, config: SpindleConfig) -> None:
-        """Take the bearing faults (``bearings.<name>.faults``) of ``config``, otherwise the
-        simulator's configuration, from the next sample on; the state, time and angles run
-        on. ValueError if anything but the faults differs."""
-        if replace(config, bearings=tuple(replace(b, faults=BearingFaults())
-                                          for b in config.bearings)) != replace(
-                self.config, bearings=tuple(replace(b, faults=BearingFaults())
-                                            for b in self.config.bearings)):
-            raise ValueError("set_faults: the configuration differs in more than the faults")
-        self.config = config
-        self.rotor = Rotor(config)
+        """Take the bearing faults (``bearings.<name>.faults``) of ``config`` from the next
+        sample on; the state, time and angles run on. ValueError if its bearings differ in
+        more than their faults."""
+        def healthy(c: SpindleConfig) -> tuple:
+            return tuple(replace(b, faults=BearingFaults()) for b in c.bearings)
+
+        if healthy(config) != healthy(self.config):
+            raise ValueError("set_faults: the bearings differ in more than their faults")
+        self.config = replace(self.config, bearings=config.bearings)
+        self.rotor = Rotor(self.config)
         self._use_faults(self.rotor)
 
     # --- inputs ---------------------------------------------------------------------------
@@ -630,7 +631,7 @@ class Simulator:
         names = self.rotor.bearing_names
         table = np.zeros((len(self.accelerometers), H_N))
         for i, a in enumerate(self.accelerometers):
-            b, d = names.index(a.bearing), DIRECTIONS.index(a.direction)
+            b, d = names.index(a.bearing), SENSOR_DIRECTIONS.index(a.direction)
             omega = 2.0 * math.pi * a.natural_frequency
             table[i, H_BEARING] = b
             table[i, H_DIRECTION] = d

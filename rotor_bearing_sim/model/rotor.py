@@ -146,3 +146,15 @@ class Rotor:
         bearings.names; bearings of other geometry have other lines), Hz."""
         name = self.bearing_names[0] if bearing is None else bearing
         return self.bearings[self.bearing_names.index(name)].frequencies(speed_rpm).as_dict()
+
+    def operating_frequencies(self, speed_rpm: float) -> dict[str, dict[str, float]]:
+        """Every bearing's characteristic frequencies at the operating contact angle α_p
+        (CONVENTIONS.md: where fault bands go), as ``spindle_config`` carries them:
+        {bearing: {contact_angle_deg (deg), f_s, f_c (= FTF), bpfo, bpfi, bsf (Hz)}}."""
+        out = {}
+        for name, b in zip(self.bearing_names, self.bearings):
+            f = b.operating_frequencies(speed_rpm)
+            out[name] = {"contact_angle_deg": math.degrees(b.preload_contact_angle),
+                         "f_s": f.shaft, "f_c": f.cage, "bpfo": f.bpfo, "bpfi": f.bpfi,
+                         "bsf": f.bsf}
+        return out

@@ -26,7 +26,7 @@ from rcl_interfaces.msg import (
 from rclpy.node import Node
 from rclpy.parameter import Parameter
 
-from ..schema import ConfigError, ParamSpec, check, coerce, is_builtin
+from ..schema import ConfigError, ListSpec, ParamSpec, check, coerce, is_builtin
 
 _TYPES = {float: Parameter.Type.DOUBLE, int: Parameter.Type.INTEGER, bool: Parameter.Type.BOOL,
           str: Parameter.Type.STRING}
@@ -38,6 +38,8 @@ def plain(value: Any) -> Any:
 
 
 def parameter_type(spec: ParamSpec) -> Parameter.Type:
+    if isinstance(spec, ListSpec):
+        return Parameter.Type.INTEGER_ARRAY if spec.item is int else Parameter.Type.DOUBLE_ARRAY
     if spec.kind is list:
         return Parameter.Type.DOUBLE_ARRAY if spec.length else Parameter.Type.STRING_ARRAY
     return _TYPES[spec.kind]
@@ -94,7 +96,8 @@ def declare(node: Node, specs: Sequence[ParamSpec], shared: frozenset[str] = fro
         if spec.name in values:  # the schema's message, not the descriptor's
             value = check(spec, spec.name, coerce(spec, values[spec.name]))
             overrides[spec.name] = Parameter(spec.name, value=plain(value))
-        default = spec.default if spec.default is not None else parameter_type(spec)
+        # no default, or an empty list (which has no ROS type): declared by type, unset
+        default = spec.default if spec.default not in (None, ()) else parameter_type(spec)
         value = node.declare_parameter(spec.name, default, descriptor(spec)).value
         out[spec.name] = None if value is None else check(spec, spec.name, plain(value))
     node.add_pre_set_parameters_callback(partial(_coerced, by_name))

@@ -15,6 +15,7 @@ are simulation time in s, except on /diagnostics):
 
     mass_center/pose          t,x,y,z,theta_x,theta_y of every sample (m, rad)
     mass_center/acceleration  t,ddx,ddy,ddz,ddtheta_x,ddtheta_y (m/s², rad/s²)
+    accelerometers            t and each housing accelerometer's reading (m/s²)
     bearing_loads             t and the total load on each bearing's outer ring (N, N·m)
     stiffness/samples         t and K^cg at every stiffness_decimation-th sample
     stiffness, damping        K^cg and D^cg (5 × 5) at the latest sample
@@ -55,6 +56,7 @@ from ..config import (
     BEARING_SPECS,
     GLOBAL_SPECS,
     NODE_NAME,
+    SENSOR_NAMES_SPEC,
     SpindleConfig,
     global_spec,
     parse_parameters,
@@ -69,6 +71,7 @@ from ..interface import (
     STIFFNESS_COLUMNS,
     MatrixArray,
     SampleArray,
+    accelerometer_columns,
     bearing_load_columns,
 )
 from ..model import EquilibriumError
@@ -130,6 +133,10 @@ class SpindleSimNode(StoppableNode):
         if twin.stiffness_decimation > 0:
             self._samples[topics.STIFFNESS_SAMPLES] = (
                 SampleArray(STIFFNESS_COLUMNS), lambda s: (s.t[s.matrix_rows], s.stiffness))
+        if self._sim.accelerometer_names:
+            self._samples[topics.ACCELEROMETERS] = (
+                SampleArray(accelerometer_columns(self._sim.accelerometer_names)),
+                lambda s: (s.t, s.accelerometers))
         self._matrices = {name: MatrixArray(MATRIX_LABELS, 5) for name in topics.MATRIX_TOPICS}
         self._pub = {name: self._publisher(Float64MultiArray, name, ARRAYS)
                      for name in [*self._samples, *self._matrices]}
@@ -188,7 +195,11 @@ class SpindleSimNode(StoppableNode):
         given = parameters.given(self)
         names = validate_parameter(names_spec.name, coerce(names_spec, given.get(
             names_spec.name, names_spec.default)), ())
-        specs = [names_spec] + [s for s in specs_for(names, names_spec.name in given)
+        sensors = given.get(SENSOR_NAMES_SPEC.name)
+        if sensors is not None:
+            sensors = validate_parameter(SENSOR_NAMES_SPEC.name,
+                                         coerce(SENSOR_NAMES_SPEC, sensors), names)
+        specs = [names_spec] + [s for s in specs_for(names, names_spec.name in given, sensors)
                                 if s.name != names_spec.name]
         values = self.declare_schema(specs, shared,
                                      unknown=lambda n, v: validate_parameter(n, v, names))
@@ -210,8 +221,11 @@ class SpindleSimNode(StoppableNode):
     def _on_parameters_set(self, params) -> None:
         if self._pending is None:
             return
+        faults = [b.faults for b in self.config.bearings]
         self.config, self._pending = self._pending, None
         self._sim.speed_rpm = self.config.speed_rpm
+        if faults != [b.faults for b in self.config.bearings]:
+            self._sim.set_faults(self.config)
         self._publish_config()
         self.get_logger().info("set " + ", ".join(f"{p.name} = {p.value!r}" for p in params))
 
