@@ -297,5 +297,7 @@ def test_faults_set_while_running_take_effect_at_the_next_sample():
     np.testing.assert_array_equal(a.q[0], b.q[0])  # the state runs on
     assert a.t[0] == b.t[0]
     assert np.max(np.abs(a.bearing_loads[:, 0, 1] - b.bearing_loads[:, 0, 1])) > 1.0  # N
+    running.set_faults(faulty.with_parameters(speed_rpm=2000.0))  # only the faults are taken
+    assert running.speed_rpm == cfg.speed_rpm
     with pytest.raises(ValueError):
-        running.set_faults(faulty.with_parameters(speed_rpm=2000.0))
+        running.set_faults(faulty.with_parameters(**{"bearings.left.preload": 70.0}))
