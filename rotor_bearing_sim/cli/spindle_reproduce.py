@@ -582,24 +582,28 @@ def write_campbell(res: items.CampbellResult, out: str) -> Section:
 FAULT_COLOURS = {"bpfo": "tab:red", "bpfi": "tab:blue", "bsf": "tab:green", "ftf": "tab:purple"}
 
 
-def plot_envelope(ax, case: fault_signatures.EnvelopeCase, f_max: float) -> None:
-    """The squared envelope spectrum of ``case`` in dB over its median floor (0 … 10 BPFO) up
-    to ``f_max`` Hz, each fault band's centre marked (solid: the fault frequency and its
-    harmonics; dotted: the sidebands) in the colours of FAULT_COLOURS."""
-    spectrum = case.analysis.spectrum
-    keep = (spectrum.f > 0.0) & (spectrum.f <= f_max)
-    db = 10.0 * np.log10(np.maximum(spectrum.S[keep], 1e-30 * case.floor) / case.floor)
-    ax.plot(spectrum.f[keep], db, color="0.15", lw=0.6)
+def plot_envelope(ax, case: fault_signatures.EnvelopeCase, f_max: float,
+                  prewhitened: bool = True) -> None:
+    """The squared envelope spectrum of ``case`` (its monitor analysis, or the one without
+    pre-whitening) in dB over its median over 0 … 10 BPFO, up to ``f_max`` Hz, each fault
+    band's centre marked (solid: the fault frequency and its harmonics; dotted: the
+    sidebands) in the colours of FAULT_COLOURS."""
+    a = case.analysis if prewhitened else case.plain
+    f, S = a.spectrum.f, a.spectrum.S
+    floor = float(np.median(S[(f > 0.0) & (f <= fault_signatures.FLOOR_SPAN
+                                           * case.frequencies.bpfo)]))
+    keep = (f > 0.0) & (f <= f_max)
+    db = 10.0 * np.log10(np.maximum(S[keep], 1e-30 * floor) / floor)
+    ax.plot(f[keep], db, color="0.15", lw=0.6)
     for key, families in fault_bands(case.frequencies).items():
         for family in families:
             for i, centre in enumerate(family):
                 ax.axvline(centre, color=FAULT_COLOURS[key], lw=0.9 if i == 0 else 0.7,
                            ls="-" if i == 0 else ":", alpha=0.55, zorder=0)
-    a = case.analysis
     lo, hi = a.band_hz
     ax.set_title(f"{case.title} ({case.conditions}): band {lo / 1e3:.2f}–{hi / 1e3:.2f} kHz, "
-                 f"band-passed kurtosis {case.kurtosis:.1f}; monitor {a.assessment.status}: "
-                 f"{a.assessment.reason}", loc="left", fontsize=8)
+                 f"band-passed kurtosis {a.band_passed.kurtosis:.1f}; monitor "
+                 f"{a.assessment.status}: {a.assessment.reason}", loc="left", fontsize=8)
     ax.set_ylabel("dB re median")
     ax.set_ylim(min(-10.0, float(np.percentile(db, 1))), max(20.0, float(db.max()) + 5.0))
     ax.set_xlim(0.0, f_max)
@@ -639,7 +643,9 @@ def write_faults(res: fault_signatures.FaultsResult, out: str) -> Section:
                  "(`Bearing.operating_frequencies`, contact angle α_p): "
                  f"f_s = {fr.f_s:.3f} Hz, FTF = f_c = {fr.f_c:.3f} Hz, BPFO = {fr.bpfo:.2f} Hz, "
                  f"BPFI = {fr.bpfi:.2f} Hz, BSF = {fr.bsf:.2f} Hz.", "",
-                 "![Envelope spectra](faults_envelope.png)", ""]
+                 "![Envelope spectra](faults_envelope.png)", "",
+                 "The same records without pre-whitening (`Settings(prewhiten=False)`):", "",
+                 "![Envelope spectra without pre-whitening](faults_envelope_plain.png)", ""]
     rows = []
     for case in res.cases.values():
         for a, how in ((case.analysis, "default"), (case.plain, "no pre-whitening")):
@@ -673,7 +679,12 @@ def write_faults(res: fault_signatures.FaultsResult, out: str) -> Section:
                  "holds for spectra averaged over 1-s segments (1 Hz, test/test_faults.py); "
                  f"at the monitor's {1.0 / res.record:g} Hz resolution the largest of the "
                  "~45 noise bins within ±2 % of a band stands about 8 dB above their median, "
-                 "which the monitor's 12 dB WARN threshold allows for.", ""]
+                 "which the monitor's 12 dB WARN threshold allows for.", "",
+                 "Pre-whitening and the ball: the cepstral pre-whitening that keeps a healthy "
+                 "bearing's ball-pass comb out of the monitor's envelope also flattens the "
+                 "ball spall's lines (2×BSF and its ±f_c sidebands stand tens of dB higher "
+                 "without it, see the second figure); its ±f_c sidebands are then only a few "
+                 "dB above the floor, near the 6 dB of the check, and depend on the seed.", ""]
     sec.body += ["### Waviness (Wardle's rules) and ball diameters", "",
                  f"Left bearing, amplitude {runs.WAVINESS_AMPLITUDE * 1e6:g} µm, no gravity, "
                  "no unbalance (a healthy bearing then shows no line); spectrum of the "
@@ -697,18 +708,26 @@ def write_faults(res: fault_signatures.FaultsResult, out: str) -> Section:
                  "barely reaches K22: the ratio compares the spall's line with an almost "
                  "empty bin.", ""]
 
+    for prewhitened, name in ((True, "faults_envelope.png"), (False, "faults_envelope_plain.png")):
+        _envelope_figure(res, prewhitened, os.path.join(out, name))
+    return sec
+
+
+def _envelope_figure(res: fault_signatures.FaultsResult, prewhitened: bool, path: str) -> None:
+    first = next(iter(res.cases.values()))
+    fr = first.frequencies
     f_max = 1.08 * (3.0 * fr.bpfi + fr.f_s)
     fig, axes = plots.plt.subplots(len(res.cases), 1, figsize=(13.0, 2.6 * len(res.cases)),
                                    sharex=True, layout="constrained")
     for ax, case in zip(axes, res.cases.values()):
-        plot_envelope(ax, case, f_max)
+        plot_envelope(ax, case, f_max, prewhitened)
     axes[-1].set_xlabel("frequency (Hz)")
     fig.suptitle(f"Squared envelope spectra of the left bearing's housing accelerometer "
-                 f"{first.sensor}, {runs.SPEED_RPM:g} rpm, {res.record:g} s per case",
-                 fontsize=10)
+                 f"{first.sensor}, {fault_signatures.runs.SPEED_RPM:g} rpm, {res.record:g} s "
+                 "per case, " + ("as the monitor analyses them (cepstral pre-whitening)"
+                                 if prewhitened else "without pre-whitening"), fontsize=10)
     _fault_legend(fig)
-    plots.save(fig, os.path.join(out, "faults_envelope.png"))
-    return sec
+    plots.save(fig, path, dpi=100)
 
 
 #: name → the Markdown and figures of its result (the computations: reproduction.items.ITEMS)
@@ -726,11 +745,12 @@ def write_report(out: str, names: Sequence[str], sections: dict[str, Section],
              f"Paper: *{paper.TITLE}*.", "",
              f"Generated by `{PROG}` ({', '.join(names)}) on "
              f"{time.strftime('%Y-%m-%d %H:%M:%S %Z')}; run time {total:.1f} s. Every number "
-             "stands beside the paper's value and the error; SI units, frames and signs of "
+             "stands beside the paper's value (for the bearing faults: the theory's) and the "
+             "error; SI units, frames and signs of "
              "`CONVENTIONS.md`.", "", "## Summary", ""]
     rows = [[sections[n].title.split(":")[0], c.name, c.paper, c.ours, mark(c.passed)]
             for n in names for c in sections[n].checks]
-    lines += table(["item", "check", "paper", "ours", "agrees"], rows)
+    lines += table(["item", "check", "paper / theory", "ours", "agrees"], rows)
     lines += table(["item", "run time (s)"], [[n, f"{times[n]:.1f}"] for n in names])
     for n in names:
         lines += [f"## {sections[n].title}", ""] + sections[n].body

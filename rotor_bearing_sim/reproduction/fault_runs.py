@@ -16,7 +16,6 @@ import numpy as np
 
 from ..config import load_config
 from ..model.dynamics import Samples, Simulator
-from ..model.sensors import default_accelerometers
 from ..monitoring import FaultFrequencies
 
 SPEED_RPM = 1000.0  # the default spindle's speed
@@ -61,21 +60,23 @@ def record(overrides: Overrides, seconds: float, rpm: float = SPEED_RPM,
            wrench: Sequence[float] = (0.0, 0.0, 0.0, 0.0, 0.0), settle: float = SETTLE,
            matrices_every: int = 0) -> tuple[Simulator, Samples]:
     """The default spindle at ``rpm`` with ``overrides`` and the cutting ``wrench`` (N, N·m at
-    the nose), with its housing accelerometers: ``seconds`` recorded after ``settle``; K^cg
-    every ``matrices_every`` samples if > 0. Returns the simulator and the record."""
+    the nose), with the configuration's housing accelerometers (default ``<bearing>_x``,
+    ``<bearing>_y``): ``seconds`` recorded after ``settle``; K^cg every ``matrices_every``
+    samples if > 0. Returns the simulator and the record."""
     cfg = load_config(None, [f"speed_rpm:={rpm!r}"] + list(overrides))
-    sim = Simulator(cfg, accelerometers=default_accelerometers([b.name for b in cfg.bearings]))
+    sim = Simulator(cfg)
     sim.wrench = wrench
     fs = cfg.simulation.sample_rate
     sim.run(int(settle * fs))
     return sim, sim.run(int(seconds * fs), matrices_every=matrices_every)
 
 
-def fault_frequencies(sim: Simulator, rpm: float = SPEED_RPM, bearing: int = 0
+def fault_frequencies(sim: Simulator, rpm: float = SPEED_RPM, bearing: str = BEARING
                       ) -> FaultFrequencies:
-    """f_s, f_c, BPFO, BPFI, BSF (Hz) of the simulator's bearing ``bearing`` at α_p."""
-    cf = sim.rotor.bearings[bearing].operating_frequencies(rpm)
-    return FaultFrequencies(cf.shaft, cf.cage, cf.bpfo, cf.bpfi, cf.bsf)
+    """f_s, f_c, BPFO, BPFI, BSF (Hz) of the simulator's bearing ``bearing`` at α_p, as
+    ``spindle_config`` carries them (``Rotor.operating_frequencies``)."""
+    cf = sim.rotor.operating_frequencies(rpm)[bearing]
+    return FaultFrequencies(**{k: cf[k] for k in ("f_s", "f_c", "bpfo", "bpfi", "bsf")})
 
 
 def accelerometer(sim: Simulator, samples: Samples, name: str) -> np.ndarray:
@@ -120,7 +121,7 @@ class LoadSpectra:
 
 
 def load_spectra(overrides: Overrides, seconds: float = 2.0, bearing: int = 0) -> LoadSpectra:
-    """The load spectra of bearing ``bearing`` with ``overrides`` on the quiet spindle
+    """The load spectra of bearing ``bearing`` (index) with ``overrides`` on the quiet spindle
     (:data:`QUIET`: the healthy bearing then has no line, Wardle's waviness lines stand
     alone)."""
     sim, s = record(list(QUIET) + list(overrides), seconds)

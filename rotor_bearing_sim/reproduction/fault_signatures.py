@@ -182,13 +182,14 @@ def envelope_case(kind: str, seconds: float = RECORD, seed: int = 0,
 @dataclass(frozen=True)
 class HealthySeeds:
     """The healthy case over ``seeds``: per seed the highest fault band's level (``max_db``,
-    dB over its local floor), the band-passed ``kurtosis`` and the monitor's ``status``;
-    ``checks``."""
+    dB over its local floor), the band-passed ``kurtosis``, the monitor's ``status`` and its
+    status without pre-whitening (``plain_status``); ``checks``."""
 
     seeds: tuple[int, ...]
     max_db: np.ndarray
     kurtosis: np.ndarray
     status: tuple[str, ...]
+    plain_status: tuple[str, ...]
     checks: tuple[Check, ...]
 
 
@@ -200,6 +201,7 @@ def healthy_seeds(seeds: int = HEALTHY_SEEDS, seconds: float = RECORD,
     max_db = np.array([max(v.level_db for v in c.analysis.levels.values()) for c in cases])
     kurt = np.array([c.kurtosis for c in cases])
     status = tuple(c.analysis.assessment.status for c in cases)
+    plain = tuple(c.plain.assessment.status for c in cases)
     alarms = sum(s != "OK" for s in status)
     lo, hi = KURTOSIS_HEALTHY
     checks = (Check(f"healthy, {seeds} seeds: monitor WARN or ERROR", "in ≤ 1 seed",
@@ -209,8 +211,10 @@ def healthy_seeds(seeds: int = HEALTHY_SEEDS, seconds: float = RECORD,
                     bool(np.all((kurt >= lo) & (kurt <= hi)))),
               Check(f"healthy, {seeds} seeds: a fault band ≥ {BAND_DB:g} dB", "in ≤ 1 seed "
                     "(averaged 1 Hz spectra)", f"in {int(np.sum(max_db >= BAND_DB))} "
-                    f"(highest {max_db.max():.1f} dB)", None))
-    return HealthySeeds(tuple(range(seeds)), max_db, kurt, status, checks)
+                    f"(highest {max_db.max():.1f} dB)", None),
+              Check(f"healthy, {seeds} seeds, no pre-whitening: WARN or ERROR", "",
+                    f"in {sum(s != 'OK' for s in plain)}", None))
+    return HealthySeeds(tuple(range(seeds)), max_db, kurt, status, plain, checks)
 
 
 @dataclass(frozen=True)
