@@ -5,10 +5,15 @@
 - :mod:`.cases`: the configurations the items run and the analysis settings the paper leaves
   open (record lengths, visibility of a spectral line, sweep grids).
 - :mod:`.items`: one function per item (``tables``, ``fig6``, ``fig7``, ``fig8``, ``figs9_11``,
-  ``figs12_13``, ``campbell``; :data:`items.ITEMS` in report order), each returning a frozen
-  result with our numbers, the paper's, the errors, every check's verdict and the arrays the
-  figures need.
-- :mod:`.lines`: which named lines a spectrum shows; :mod:`.text`: number formats.
+  ``figs12_13``, ``campbell``, and ``faults`` of :mod:`.fault_signatures`; :data:`items.ITEMS`
+  in report order), each returning a frozen result with our numbers, the paper's (or the
+  theory's), the errors, every check's verdict and the arrays the figures need.
+- :mod:`.fault_signatures`: the bearing-fault item (``faults``: envelope spectra of the
+  housing accelerometer, healthy and with each spall, as the monitoring library analyses them,
+  against the fault frequencies at α_p; Wardle's waviness rules; K22 over a spall), on the
+  runs of :mod:`.fault_runs` (shared with the fault tests).
+- :mod:`.checks`: the verdicts (Comparison, Check, the summary of a list of checks);
+  :mod:`.lines`: which named lines a spectrum shows; :mod:`.text`: number formats.
 
 ``spindle_reproduce`` writes the Markdown report and the figures from these results; the
 general studies they use are :mod:`rotor_bearing_sim.model.studies`.
