@@ -14,9 +14,8 @@ from __future__ import annotations
 import argparse
 import time
 
-from rotor_bearing_sim.config import load_config
+from rotor_bearing_sim.config import default_accelerometers, load_config
 from rotor_bearing_sim.model.dynamics import Simulator
-from rotor_bearing_sim.model.sensors import default_accelerometers
 
 CASES = {
     "healthy": ([], False),

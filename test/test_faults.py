@@ -16,10 +16,15 @@ import numpy as np
 import pytest
 from scipy import signal
 
-from rotor_bearing_sim.config import BearingFaults, ConfigError, RaceSpall, load_config
+from rotor_bearing_sim.config import (
+    BearingFaults,
+    ConfigError,
+    RaceSpall,
+    default_accelerometers,
+    load_config,
+)
 from rotor_bearing_sim.model import Bearing
 from rotor_bearing_sim.model.dynamics import Simulator
-from rotor_bearing_sim.model.sensors import default_accelerometers
 from rotor_bearing_sim.monitoring import (
     FaultFrequencies,
     band_pass,
