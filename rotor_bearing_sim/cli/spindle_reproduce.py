@@ -668,6 +668,13 @@ def write_faults(res: fault_signatures.FaultsResult, out: str) -> Section:
             rows.append([name, f"{bands[0].centre_hz:.2f}"]
                         + [f"{b.peak_hz:.2f} ({b.level_db:.1f})" for b in bands])
     sec.body += table(["band", "theory (Hz)"] + [f"{c.title}: Hz (dB)" for c in cases_], rows)
+    sec.body += [f"For this bearing 2×BSF ({2 * fr.bsf:.2f} Hz) lies "
+                 f"{100 * (1 - 2 * fr.bsf / fr.bpfo):.1f} % below BPFO and 4×BPFO "
+                 f"({4 * fr.bpfo:.2f} Hz) near 3×BPFI ({3 * fr.bpfi:.2f} Hz): a strong line "
+                 "of one fault raises the neighbouring band of another (the skirt of the "
+                 "outer-race spall's BPFO line gives its 2×BSF band "
+                 f"{res.cases['outer_race'].analysis.levels['bsf'].level_db:.0f} dB); the "
+                 "monitor names the strongest fault.", ""]
     for case in cases_:
         sec.body += [f"Checks, {case.title} ({case.conditions}):", ""]
         sec.body += statements_table(case.statements, "check", "theory")
