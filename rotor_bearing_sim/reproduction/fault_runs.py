@@ -94,10 +94,12 @@ def line_db(f: np.ndarray, S: np.ndarray, centre: float, floor: float,
     return 10.0 * math.log10(S[i] / floor), float(f[i])
 
 
-def power_spectrum(x: np.ndarray, fs: float) -> tuple[np.ndarray, np.ndarray]:
-    """(f Hz, |FFT|² of x − mean under a Hann window): relative levels only."""
-    amplitude = np.abs(np.fft.rfft((x - x.mean()) * np.hanning(x.size)))
-    return np.fft.rfftfreq(x.size, 1.0 / fs), amplitude ** 2
+def hann_amplitudes(x: np.ndarray, fs: float) -> tuple[np.ndarray, np.ndarray]:
+    """(f Hz, |FFT| of x − mean under a Hann window) along the first axis of ``x`` (N, …)
+    sampled at ``fs`` Hz: relative levels only."""
+    window = np.hanning(x.shape[0]).reshape((-1,) + (1,) * (x.ndim - 1))
+    amplitudes = np.abs(np.fft.rfft((x - x.mean(axis=0)) * window, axis=0))
+    return np.fft.rfftfreq(x.shape[0], 1.0 / fs), amplitudes
 
 
 @dataclass(frozen=True)
@@ -125,10 +127,8 @@ def load_spectra(overrides: Overrides, seconds: float = 2.0, bearing: int = 0) -
     (:data:`QUIET`: the healthy bearing then has no line, Wardle's waviness lines stand
     alone)."""
     sim, s = record(list(QUIET) + list(overrides), seconds)
-    loads = s.bearing_loads[:, bearing, :]
-    window = np.hanning(loads.shape[0])[:, None]
-    amplitudes = np.abs(np.fft.rfft((loads - loads.mean(axis=0)) * window, axis=0))
-    return LoadSpectra(np.fft.rfftfreq(loads.shape[0], 1.0 / sim.sample_rate), amplitudes, sim)
+    f, amplitudes = hann_amplitudes(s.bearing_loads[:, bearing, :], sim.sample_rate)
+    return LoadSpectra(f, amplitudes, sim)
 
 
 @dataclass(frozen=True)
@@ -147,6 +147,6 @@ def k22_line(overrides: Overrides, seconds: float = 2.0) -> StiffnessLine:
     sim, s = record(overrides, seconds, matrices_every=MATRIX_EVERY)
     assert s.stiffness is not None
     k = s.stiffness[:, 1, 1]
-    f, power = power_spectrum(k, sim.sample_rate / MATRIX_EVERY)
-    bpfo_db = line_db(f, power, fault_frequencies(sim).bpfo, 1.0)[0]
+    f, amplitude = hann_amplitudes(k, sim.sample_rate / MATRIX_EVERY)
+    bpfo_db = line_db(f, amplitude ** 2, fault_frequencies(sim).bpfo, 1.0)[0]
     return StiffnessLine(float(k.min()), float(np.ptp(k)), bpfo_db)

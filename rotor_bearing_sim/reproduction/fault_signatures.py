@@ -71,11 +71,6 @@ class EnvelopeCase:
     def title(self) -> str:
         return KINDS[self.kind]
 
-    def theory(self, key: str) -> float:
-        """The first band's centre of fault ``key`` (Hz): BPFO, BPFI, 2×BSF or FTF."""
-        f = self.frequencies
-        return {"bpfo": f.bpfo, "bpfi": f.bpfi, "bsf": 2.0 * f.bsf, "ftf": f.f_c}[key]
-
     @property
     def kurtosis(self) -> float:
         """Kurtosis of the band-passed signal."""
