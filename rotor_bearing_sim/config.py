@@ -397,7 +397,15 @@ def _accelerometers(vals: Mapping[str, Any], bearing_names: Sequence[str]
     """The validated sensors of the flat values (``names`` absent: the defaults)."""
     key = SENSOR_NAMES_SPEC.name
     names = vals.get(key)
-    specs = sensor_specs(None if names is None else [str(n) for n in names], bearing_names)
+    given = None if names is None else [str(n) for n in names]
+    specs = sensor_specs(given, bearing_names)
+    sensors = given or [a.name for a in default_accelerometers(bearing_names)]
+    known = {s.name for s in specs}
+    for name in vals:
+        if name.startswith(SENSOR_PREFIX + ".") and name not in known:
+            raise ConfigError(f"unknown parameter '{name}': "
+                              f"'{name[len(SENSOR_PREFIX) + 1:].rpartition('.')[0]}' is not "
+                              f"in {key} {sensors!r}")
     out, kw = [], {}
     for spec in specs[1:]:
         sensor, fld = spec.name[len(SENSOR_PREFIX) + 1:].rsplit(".", 1)

@@ -117,6 +117,9 @@ def test_defaults_are_an_x_and_a_y_sensor_per_bearing_in_the_khz_range():
      "parameter 'sensors.accelerometers.a.bearing' = 'middle'"),
     ({"sensors.accelerometers.left_x.direction": "w"},
      "parameter 'sensors.accelerometers.left_x.direction' = 'w': must be one of x, y, z"),
+    ({"sensors.accelerometers.lef_x.mass": 2.0},
+     "unknown parameter 'sensors.accelerometers.lef_x.mass': 'lef_x' is not in "
+     "sensors.accelerometers.names ['left_x', 'left_y', 'right_x', 'right_y']"),
     ({"sensors.accelerometers.left_x.natural_frequency": 0.0},
      "parameter 'sensors.accelerometers.left_x.natural_frequency' = 0.0"),
 ])
