@@ -17,7 +17,7 @@ import array
 
 import numpy as np
 
-from .config import DOF_NAMES, LOAD_NAMES
+from .config import DOF_NAMES, LOAD_NAMES, BearingFaults
 
 # --- topics (relative names: namespaces and remapping apply) ---------------------------------
 POSE = "mass_center/pose"
@@ -65,6 +65,8 @@ STIFFNESS_COLUMNS = "t," + ",".join(stiffness_column(r, c) for r in DOF_NAMES fo
 # --- units (SI) ------------------------------------------------------------------------------
 DOF_UNITS = {"x": "m", "y": "m", "z": "m", "theta_x": "rad", "theta_y": "rad"}
 LOAD_UNITS = {"fx": "N", "fy": "N", "fz": "N", "mx": "N·m", "my": "N·m"}
+#: unit of every sensor column of ``ACCELEROMETERS``
+ACCELEROMETER_UNIT = "m/s²"
 #: unit of a matrix element by (row is a rotation, column is a rotation)
 _MATRIX_UNITS = {
     STIFFNESS: {(False, False): "N/m", (False, True): "N/rad", (True, False): "N·m/m",
@@ -79,12 +81,22 @@ def matrix_unit(matrix: str, row: str, col: str) -> str:
     return _MATRIX_UNITS[matrix][(row.startswith("theta"), col.startswith("theta"))]
 
 
-def column_unit(column: str) -> str:
-    """Unit of a column of the sample arrays ('' if unknown): t s, the DOFs m or rad, their
+def is_topic(topic: str, name: str) -> bool:
+    """Whether recorded topic ``topic`` is the twin's topic ``name`` (relative, e.g.
+    ``accelerometers``) in any namespace."""
+    t = topic.strip("/")
+    return t == name or t.endswith("/" + name)
+
+
+def column_unit(column: str, topic: str | None = None) -> str:
+    """Unit of a column of the sample arrays ('' if unknown): t s; on ``topic``
+    :data:`ACCELEROMETERS` (any namespace) every sensor column m/s²; the DOFs m or rad, their
     accelerations (dd…) per s², bearing loads N or N·m, K^cg elements (k35) as in
     :func:`matrix_unit`."""
     if column == "t":
         return "s"
+    if topic is not None and is_topic(topic, ACCELEROMETERS):
+        return ACCELEROMETER_UNIT
     if column in DOF_UNITS:
         return DOF_UNITS[column]
     if column.startswith("dd") and column[2:] in DOF_UNITS:
@@ -99,13 +111,56 @@ def accelerometer_columns(names) -> str:
     return "t," + ",".join(names)
 
 
-#: unit of every sensor column of ``ACCELEROMETERS``
-ACCELEROMETER_UNIT = "m/s²"
-
-
 def bearing_load_columns(names) -> str:
     """``t,<name>.fx,…,<name>.my`` for each bearing name, in order."""
     return "t," + ",".join(f"{b}.{f}" for b in names for f in LOAD_NAMES)
+
+
+# --- /diagnostics ---------------------------------------------------------------------------
+def _length(metres: float) -> str:
+    """A length in mm from 0.1 mm up, else in µm."""
+    return f"{metres * 1e3:.3g} mm" if abs(metres) >= 1e-4 else f"{metres * 1e6:.3g} µm"
+
+
+def fault_summary(faults: BearingFaults, time: float = 0.0) -> str:
+    """One bearing's simulated faults as the twin's ``/diagnostics`` value ``faults.<bearing>``
+    states them, joined by '; ' (e.g. ``outer race spall 1 mm × 20 µm at 270°``: arc width ×
+    depth at the centre angle); a growing spall with its width at simulation time ``time``
+    (s). '' for a healthy bearing."""
+    out = []
+    for part in ("outer_race", "inner_race", "ball"):
+        spall = getattr(faults, part)
+        if not spall.active:
+            continue
+        width = spall.width + spall.growth_rate * time
+        if spall.max_width > 0.0:
+            width = min(width, spall.max_width)
+        size = f"spall {_length(width)} × {_length(spall.depth)}"
+        if part == "ball":
+            text = f"ball {spall.index} {size}"
+        else:
+            where = "on the shaft" if part == "inner_race" else ""
+            text = f"{part.replace('_', ' ')} {size} at {spall.position_deg:g}° {where}".strip()
+        if spall.profile != "rectangular":
+            text += f", {spall.profile.replace('_', '-')} profile"
+        if spall.growth_rate > 0.0:
+            text += f", growing {spall.growth_rate:g} m/s" + (
+                f" up to {_length(spall.max_width)}" if spall.max_width > 0.0 else "")
+        out.append(text)
+    for part in ("outer_waviness", "inner_waviness"):
+        wave = getattr(faults, part)
+        if any(a != 0.0 for a in wave.amplitudes):
+            out.append(f"{part.split('_')[0]}-race waviness orders "
+                       f"{', '.join(str(o) for o in wave.orders)}, amplitude up to "
+                       f"{_length(max(abs(a) for a in wave.amplitudes))}")
+    if any(d != 0.0 for d in faults.ball_diameter_deviations):
+        out.append("ball diameter deviations up to "
+                   f"{_length(max(abs(d) for d in faults.ball_diameter_deviations))}")
+    if faults.ball_diameter_std > 0.0:
+        out.append(f"ball diameter std {_length(faults.ball_diameter_std)}")
+    if faults.cage_slip > 0.0:
+        out.append(f"cage slip {100.0 * faults.cage_slip:g} %")
+    return "; ".join(out)
 
 
 def labels(dim) -> tuple[str, ...]:

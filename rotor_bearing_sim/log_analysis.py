@@ -17,7 +17,6 @@ from .interface import (
     SAMPLES_SUFFIX,
     STIFFNESS,
     STIFFNESS_SAMPLES,
-    column_unit,
     stiffness_column,
 )
 from .logs import LogError, McapLog, config_at, element_name, element_unit, parse_element
@@ -100,11 +99,13 @@ def _signal(log: McapLog, topic: str | None, column: str | None, element: str | 
         return (name, element_name(name, row, col), element_unit(name, row, col), series.t,
                 series.element(row, col), series.log_time_ns, "publish_time", None)
     table = log.array(topic or POSE)
-    column = column or DEFAULT_COLUMN
     if "t" not in table.columns:
         raise LogError(f"topic {table.topic} has no t column to time its rows")
+    if column is None:  # y, or the first signal of a topic without one (accelerometers)
+        column = DEFAULT_COLUMN if DEFAULT_COLUMN in table.columns or len(table.columns) < 2 \
+            else next(c for c in table.columns if c != "t")
     orbit = table if {"x", "y"} <= set(table.columns) else None
-    return (table.topic, column, column_unit(column), table.t, table.column(column),
+    return (table.topic, column, table.unit(column), table.t, table.column(column),
             table.log_time_ns, "t", orbit)
 
 
@@ -129,7 +130,8 @@ def analyse(log: McapLog | str | os.PathLike, *, topic: str | None = None,
             start_s: float | None = None, end_s: float | None = None, max_peaks: int = 12,
             tolerance_bins: float = 1.5, harmonics: int = 4, sidebands: int = 2,
             f_max: float | None = None) -> SignalSpectrum:
-    """The spectrum of ``column`` (default y) of array ``topic`` (default mass_center/pose), or
+    """The spectrum of ``column`` (default y, or the first after t of a topic without y, as
+    ``accelerometers``; unit m/s² there) of array ``topic`` (default mass_center/pose), or
     of matrix ``element`` ('I,J' as in K_IJ, or two DOF names) of ``topic`` (default
     stiffness/samples if recorded, else stiffness), over [``start_s``, ``end_s``] (s of the
     signal's time; default all). The ``max_peaks`` largest peaks up to ``f_max`` Hz take the

@@ -5,8 +5,8 @@ units. ROS-free: decodes CDR with ``mcap_ros2``.
 Layouts (``std_msgs/msg/Float64MultiArray``, :mod:`rotor_bearing_sim.interface`):
 
 - sample arrays (``mass_center/pose``, ``mass_center/acceleration``, ``bearing_loads``,
-  ``stiffness/samples``): rows of consecutive messages are concatenated; column ``t`` is the
-  simulation time (s).
+  ``stiffness/samples``, ``accelerometers``): rows of consecutive messages are concatenated;
+  column ``t`` is the simulation time (s).
 - matrices (``stiffness``, ``damping``): one 5×5 matrix per message. These carry no time: a
   matrix is timed by its message's ``publish_time``, in s from the first message of the topic
   (wall clock, unless the recorder stored simulation time).
@@ -36,6 +36,7 @@ from .interface import (
     SAMPLES_SUFFIX,
     STIFFNESS,
     STRING_TYPE,
+    column_unit,
     labels,
     matrix_unit,
 )
@@ -108,6 +109,11 @@ class ArraySeries:
             raise LogError(f"topic {self.topic} has no column {name!r}; columns: "
                            f"{', '.join(self.columns)}")
         return self.data[:, self.columns.index(name)]
+
+    def unit(self, name: str) -> str:
+        """SI unit of column ``name`` ('' if unknown; m/s² on ``accelerometers``)."""
+        self.column(name)
+        return column_unit(name, self.topic)
 
     @property
     def t(self) -> np.ndarray:

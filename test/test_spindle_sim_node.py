@@ -1,7 +1,8 @@
 """spindle_sim: the twin in this process (rclpy executor on a thread) and the console script in
 a subprocess, observed by an independent probe node: topics, types and layouts, row accounting,
-the wrench balance, the f_o line moving with the speed, rejected inputs and parameters, reset,
-pause, divergence, and the exit paths."""
+the wrench balance, the f_o line moving with the speed, the characteristic frequencies in
+spindle_config, a fault injected at run time against the offline simulator, rejected inputs and
+parameters, reset, pause, divergence, a recording of the accelerometers, and the exit paths."""
 from __future__ import annotations
 
 import math
@@ -22,7 +23,7 @@ import rclpy  # noqa: E402
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus  # noqa: E402
 from geometry_msgs.msg import PoseStamped, Wrench  # noqa: E402
 from processes import catches_signal  # noqa: E402
-from rcl_interfaces.srv import SetParameters  # noqa: E402
+from rcl_interfaces.srv import SetParameters, SetParametersAtomically  # noqa: E402
 from rclpy.executors import SingleThreadedExecutor  # noqa: E402
 from rclpy.node import Node  # noqa: E402
 from rclpy.parameter import Parameter  # noqa: E402
@@ -39,9 +40,15 @@ from std_msgs.msg import Float64MultiArray, String  # noqa: E402
 from std_srvs.srv import SetBool, Trigger  # noqa: E402
 
 from rotor_bearing_sim import interface as topics  # noqa: E402
-from rotor_bearing_sim.config import config_from_yaml, load_config  # noqa: E402
+from rotor_bearing_sim.config import (  # noqa: E402
+    config_from_yaml,
+    frequencies_from_yaml,
+    load_config,
+)
 from rotor_bearing_sim.interface import MatrixArray, SampleArray, unpack  # noqa: E402
 from rotor_bearing_sim.model import Rotor  # noqa: E402
+from rotor_bearing_sim.model.bearing import Bearing  # noqa: E402
+from rotor_bearing_sim.model.dynamics import Simulator  # noqa: E402
 from rotor_bearing_sim.nodes import stop_request  # noqa: E402
 from rotor_bearing_sim.nodes.spindle_sim import SpindleSimNode  # noqa: E402
 
@@ -167,6 +174,16 @@ class Graph:
                                                     .to_parameter_msg()])
         return self.call(SetParameters, "/spindle_sim/set_parameters", request).results[0]
 
+    def set_parameters_atomically(self, values: dict):
+        request = SetParametersAtomically.Request(parameters=[
+            Parameter(k, value=v).to_parameter_msg() for k, v in values.items()])
+        return self.call(SetParametersAtomically, "/spindle_sim/set_parameters_atomically",
+                         request).result
+
+    def config(self):
+        """The latest spindle_config message's text."""
+        return self.messages(topics.CONFIG)[-1].data
+
     def publish_wrench(self, fx=0.0, fy=0.0, fz=0.0, mx=0.0, my=0.0, mz=0.0) -> None:
         msg = Wrench()
         msg.force.x, msg.force.y, msg.force.z = fx, fy, fz
@@ -227,6 +244,7 @@ def test_topics_types_and_layouts():
                 "/clock": "rosgraph_msgs/msg/Clock",
                 "/diagnostics": "diagnostic_msgs/msg/DiagnosticArray",
                 "/spindle_config": "std_msgs/msg/String",
+                "/accelerometers": array,
                 "/cutting_force": "geometry_msgs/msg/Wrench"}.items():
             assert types[topic] == [msg_type], topic
 
@@ -236,6 +254,7 @@ def test_topics_types_and_layouts():
         expected = {"mass_center/pose": ("t," + dofs, 1),
                     "mass_center/acceleration": ("t,ddx,ddy,ddz,ddtheta_x,ddtheta_y", 1),
                     "bearing_loads": ("t," + loads, 1),
+                    "accelerometers": ("t,left_x,left_y,right_x,right_y", 1),
                     "stiffness/samples": ("t," + ",".join(f"k{i}{j}" for i in range(1, 6)
                                                           for j in range(1, 6)), 8)}
         for topic, (columns, every) in expected.items():
@@ -388,6 +407,130 @@ def test_parameters_rejected_with_a_reason_and_applied_at_runtime():
         wait_until(lambda: config_from_yaml(g.messages(topics.CONFIG)[-1].data).speed_rpm
                    == 2000.0, "republished spindle_config")
         wait_until(lambda: g.diagnostics()[1].get("speed_rpm") == "2000", "diagnostics speed")
+
+
+# --- characteristic frequencies and faults at run time -----------------------------------------
+def closed_form_lines(bearing, speed_rpm: float, angle: float) -> dict[str, float]:
+    """f_s, f_c, BPFO, BPFI, BSF (Hz) of CONVENTIONS.md at contact angle ``angle`` (rad)."""
+    f_s = speed_rpm / 60.0
+    g = bearing.ball_diameter * math.cos(angle) / bearing.pitch_diameter
+    f_c = 0.5 * f_s * (1.0 - g)
+    nb = bearing.ball_count
+    return {"f_s": f_s, "f_c": f_c, "bpfo": nb * f_c, "bpfi": nb * (f_s - f_c),
+            "bsf": bearing.pitch_diameter / (2.0 * bearing.ball_diameter) * f_s * (1.0 - g * g)}
+
+
+def test_spindle_config_carries_the_characteristic_frequencies_at_the_operating_angle(tmp_path):
+    """Every bearing's f_s, f_c, BPFO, BPFI, BSF at α_p (which carries the preload: Eq 23,
+    K̄ Nb δ^1.5 sin α_p = F_a with δ = S_o (cos α_o / cos α_p − 1)), republished with a speed
+    set at run time; the message text, fed back as a params file, starts the twin."""
+    cfg = load_config()
+    with Graph({"real_time_factor": 0.5}) as g:
+        wait_until(lambda: g.count(topics.CONFIG) >= 1, "spindle_config")
+        first = frequencies_from_yaml(g.config())
+        assert g.set_parameter("speed_rpm", 3000.0).successful
+        wait_until(lambda: config_from_yaml(g.config()).speed_rpm == 3000.0, "new speed")
+        text = g.config()
+    second = frequencies_from_yaml(text)
+    assert set(first) == set(second) == {"left", "right"}
+    for b in cfg.bearings:
+        model = Bearing(b)
+        alpha = math.radians(first[b.name]["contact_angle_deg"])
+        a0 = math.radians(b.contact_angle_deg)
+        delta = model.unloaded_distance * (math.cos(a0) / math.cos(alpha) - 1.0)
+        axial = model.hertz_constant * b.ball_count * delta ** 1.5 * math.sin(alpha)
+        assert axial == pytest.approx(b.preload, rel=1e-9) and alpha > a0
+        for values, rpm in ((first, 1000.0), (second, 3000.0)):
+            assert values[b.name]["contact_angle_deg"] == first[b.name]["contact_angle_deg"]
+            expected = closed_form_lines(b, rpm, alpha)
+            for key, value in expected.items():
+                assert values[b.name][key] == pytest.approx(value, rel=1e-12), (rpm, key)
+    saved = tmp_path / "spindle_config.yaml"
+    saved.write_text(text)
+    res = subprocess.run([str(BIN / "spindle_sim"), "--ros-args", "--params-file", str(saved),
+                          "-p", "max_duration:=0.05", "-p", "real_time_factor:=0.0"],
+                         capture_output=True, text=True, timeout=WAIT_S)
+    assert res.returncode == 0, res.stderr
+    assert "ignoring 12 parameters characteristic_frequencies.*" in res.stderr
+    assert "at 3000 rpm" in res.stderr
+
+
+DEPTH = "bearings.left.faults.outer_race.depth"
+
+
+def test_fault_set_at_runtime_acts_from_the_next_sample_as_offline():
+    """An outer-race spall set through the parameter service (as ``ros2 param set``): the
+    twin's bearing loads and accelerometers are those of the offline simulator given the same
+    fault from the first sample of the next message on (healthy until then); the fault is
+    republished in spindle_config and named in /diagnostics; removing it heals the bearing."""
+    cfg = load_config().with_parameters(real_time_factor=2.0)
+    faulty = cfg.with_parameters(**{DEPTH: 2.0e-5})
+    with Graph({"real_time_factor": 2.0}) as g:
+        g.wait_for_span(0.2, topics.ACCELEROMETERS)
+        wait_until(lambda: g.diagnostics()[1].get("faults") == "none", "healthy diagnostics")
+        received = g.latest_t(topics.BEARING_LOADS)
+        assert g.set_parameter(DEPTH, 2.0e-5).successful
+        wait_until(lambda: config_from_yaml(g.config()) == faulty, "the fault republished")
+        wait_until(lambda: g.diagnostics()[1].get("faults") == "left", "fault in diagnostics")
+        status, values = g.diagnostics()
+        assert values["faults.left"] == "outer race spall 1 mm × 20 µm at 270°"
+        assert "faults.right" not in values and "simulated faults on left" in status.message
+        assert status.level == DiagnosticStatus.OK
+        g.wait_for_time(g.latest_t(topics.ACCELEROMETERS) + 0.3, topics.ACCELEROMETERS)
+        _, loads = g.rows(topics.BEARING_LOADS)
+        _, acc = g.rows(topics.ACCELEROMETERS)
+        firsts = [round(unpack(m)[2][0, 0] * FS) for m in g.messages(topics.BEARING_LOADS)]
+        assert g.set_parameter(DEPTH, 0.0).successful
+        wait_until(lambda: g.diagnostics()[1].get("faults") == "none", "fault removed")
+        assert config_from_yaml(g.config()) == cfg
+    # sample indices: the probe may have missed the first messages
+    i_l, i_a = round(loads[0, 0] * FS), round(acc[0, 0] * FS)
+    end = min(i_l + loads.shape[0], i_a + acc.shape[0])
+    healthy = Simulator(cfg).run(end).bearing_loads.reshape(end, -1)
+    differs = np.abs(loads[:end - i_l, 1:] - healthy[i_l:]).max(axis=1) > 1e-6
+    k = i_l + int(np.argmax(differs))
+    assert differs.any() and k > max(i_l, round(received * FS)), (k, received)
+    assert k in firsts  # the first sample of a message: the tick after the change
+    sim = Simulator(cfg)
+    before = sim.run(k)
+    sim.set_faults(faulty)
+    after = sim.run(end - k)
+    ref_loads = np.vstack([before.bearing_loads, after.bearing_loads]).reshape(end, -1)
+    ref_acc = np.vstack([before.accelerometers, after.accelerometers])
+    np.testing.assert_allclose(loads[:end - i_l, 1:], ref_loads[i_l:], rtol=1e-9, atol=1e-6)
+    np.testing.assert_allclose(acc[:end - i_a, 1:], ref_acc[i_a:], rtol=1e-9, atol=1e-6)
+    # the spall's impacts ring the left housing far above its 0.05 m/s² noise
+    assert ref_acc[k:, 1].std() > 10.0 * ref_acc[:k, 1].std()
+
+
+def test_bad_runtime_faults_are_refused_with_the_reason_and_related_ones_set_together():
+    """A ball index beyond ball_count, a negative depth, waviness orders without their
+    amplitudes are refused naming the parameter; orders, amplitudes and phases set in one
+    atomic call are taken; the sensor parameters are read-only."""
+    with Graph({"real_time_factor": 0.5}) as g:
+        wait_until(lambda: g.count(topics.CONFIG) >= 1, "spindle_config")
+        orders = "bearings.left.faults.outer_waviness.orders"
+        for name, value, words in (
+                ("bearings.left.faults.ball.index", 17,
+                 ("'bearings.left.faults.ball.index' = 17", "[1, 16]")),
+                (DEPTH, -1e-5, (DEPTH, "range")),
+                (orders, [16], (orders, "one entry per order", "set_parameters_atomically")),
+                ("sensors.accelerometers.left_x.noise_rms", 0.1,
+                 ("read-only", "sensors.accelerometers.left_x.noise_rms"))):
+            result = g.set_parameter(name, value)
+            assert not result.successful, name
+            assert all(w in result.reason for w in words), result.reason
+        result = g.set_parameters_atomically({
+            orders: [16, 17], "bearings.left.faults.outer_waviness.amplitudes": [1e-6, 5e-7],
+            "bearings.left.faults.outer_waviness.phases_deg": [0.0, 90.0]})
+        assert result.successful, result.reason
+        wait_until(lambda: config_from_yaml(g.config()).bearing("left").faults.outer_waviness
+                   .orders == (16, 17), "the waviness republished")
+        wave = config_from_yaml(g.config()).bearing("left").faults.outer_waviness
+        assert wave.amplitudes == (1e-6, 5e-7) and wave.phases_deg == (0.0, 90.0)
+        wait_until(lambda: "faults.left" in g.diagnostics()[1], "waviness in diagnostics")
+        assert g.diagnostics()[1]["faults.left"] == ("outer-race waviness orders 16, 17, "
+                                                     "amplitude up to 1 µm")
 
 
 def test_pause_reset_and_recovery_from_divergence():

@@ -4,6 +4,11 @@ more speeds (Section 3.3.2, Eqs 53, 66, 68).
 The operating point is the static equilibrium under the configured static loads (gravity and
 ``rotor.static_force``), or q = 0 (preload only: the condition of Tables 7-10) with
 ``--operating-point zero``. K^cg and D^cg are evaluated there at shaft angle 0 (ψc = 0).
+
+The bearings' characteristic frequencies (f_s, f_c = FTF, BPFO, BPFI, BSF) are given at the
+operating contact angle α_p of the preloaded bearing, as the twin's ``spindle_config`` carries
+them (where fault bands go); ``bearing_frequencies_hz`` in the JSON has them at the free angle
+α_o (the kernel's cage speed, Eq 19).
 """
 from __future__ import annotations
 
@@ -12,13 +17,15 @@ from typing import Sequence
 
 import numpy as np
 
-from ..config import DOF_NAMES, LOAD_NAMES, SpindleConfig, global_spec
+from ..config import DOF_NAMES, FREQUENCY_KEYS, LOAD_NAMES, SpindleConfig, global_spec
 from ..model import EquilibriumError, Rotor, campbell, eq68_frequencies, static_equilibrium
 from .common import config_from_args, finite_float, parser, print_json, run
 
 PROG = "spindle_modes"
 DEFAULT_CONFIG_NAME = "embedded default (grinding spindle, Table 6)"
 MATRIX_UNITS = "SI: N/m, N/rad, N·m/m, N·m/rad by block"
+#: the contact angle the characteristic frequencies use
+FREQUENCY_ANGLE = "alpha_p: operating contact angle of the preloaded bearing (Eq 23)"
 
 
 def speed_rpm(text: str) -> float:
@@ -78,6 +85,9 @@ def analyse(cfg: SpindleConfig, speeds: Sequence[float], coupling: str,
         "bearing_frequencies_hz": [
             {"speed_rpm": s, **{b.name: b.frequencies(s).as_dict() for b in rotor.bearings}}
             for s in speeds],
+        "characteristic_frequencies": [
+            {"speed_rpm": s, "contact_angle": FREQUENCY_ANGLE,
+             "bearings": rotor.operating_frequencies(s)} for s in speeds],
     }
 
 
@@ -136,6 +146,14 @@ def render(result: dict, config_name: str) -> str:
     eq = result["eq68_hz"]
     lines.append(f"Eq 68 (zero speed, x-theta_y plane): axial {eq['axial']:.3f} Hz, "
                  f"bounce {eq['bounce']:.3f} Hz, rock {eq['rock']:.3f} Hz")
+    lines += ["characteristic frequencies at the operating contact angle alpha_p (preloaded "
+              "bearing; Hz, f_c = FTF):",
+              f"  {'speed_rpm':>10}  {'bearing':<10}{'alpha_p_deg':>12}"
+              + "".join(f"{k:>11}" for k in FREQUENCY_KEYS[1:])]
+    for entry in result["characteristic_frequencies"]:
+        for name, f in entry["bearings"].items():
+            lines.append(f"  {entry['speed_rpm']:10.1f}  {name:<10}{f['contact_angle_deg']:12.4f}"
+                         + "".join(f"{f[k]:11.4f}" for k in FREQUENCY_KEYS[1:]))
     return "\n".join(lines)
 
 

@@ -6,7 +6,9 @@
 
 npz keys: ``t`` (N, s), ``q``, ``qd``, ``qdd`` (N×5: x, y, z, θx, θy in m, rad and their rates),
 ``bearing_loads`` (N×nb×5: total load on each outer ring including preload, N and N·m),
-``bearing_names`` (nb), ``config_yaml`` (the effective configuration as a ROS 2 parameters file);
+``bearing_names`` (nb), ``accelerometers`` (N×n_s: the housing accelerometers' readings, m/s²,
+``sensors.accelerometers.*``), ``accelerometer_names`` (n_s), ``config_yaml`` (the effective
+configuration as a ROS 2 parameters file, with the characteristic frequencies at α_p);
 with ``--matrices-every N`` also ``stiffness``, ``damping`` (M×5×5 K^cg, D^cg, SI) and
 ``matrix_t`` (M, s) at every N-th sample. The run starts at t = 0 in the configured initial state
 and advances in batches of 0.1 s simulated into arrays allocated once.
@@ -42,8 +44,8 @@ PROGRESS_S = 0.5  # wall seconds between progress updates on a terminal
 
 def build_parser() -> argparse.ArgumentParser:
     p = parser(PROG, "Simulate the spindle's nonlinear dynamics without ROS and write the "
-                     "time series (t, q, qd, qdd, bearing loads, optionally K^cg and D^cg) to "
-                     "an npz file.")
+                     "time series (t, q, qd, qdd, bearing loads, housing accelerometers, "
+                     "optionally K^cg and D^cg) to an npz file.")
     p.add_argument("--duration", type=positive_float, required=True, metavar="S",
                    help="simulated time, s")
     p.add_argument("--sample-rate", type=positive_float, metavar="HZ",
@@ -72,7 +74,8 @@ def _check_args(args, cfg: SpindleConfig) -> int:
     if args.matrices_every < 0:
         raise UsageError(f"--matrices-every {args.matrices_every}: must be 0 (none) or positive")
     folder = output_file("--output", args.output)
-    per_sample = 8 * (16 + 5 * len(cfg.bearings))  # t, q, qd, qdd, loads (float64)
+    # t, q, qd, qdd, loads, accelerometers (float64)
+    per_sample = 8 * (16 + 5 * len(cfg.bearings) + len(cfg.sensors))
     if args.matrices_every:
         per_sample += 8 * 51 / args.matrices_every  # K^cg, D^cg, matrix_t
     return sample_count("--duration", args.duration, cfg.simulation.sample_rate, per_sample,
@@ -117,7 +120,8 @@ def simulate(cfg: SpindleConfig, n: int, matrices_every: int = 0
     setup = time.perf_counter() - start
     nb = len(sim.rotor.bearings)
     out = {"t": np.empty(n), "q": np.empty((n, 5)), "qd": np.empty((n, 5)),
-           "qdd": np.empty((n, 5)), "bearing_loads": np.empty((n, nb, 5))}
+           "qdd": np.empty((n, 5)), "bearing_loads": np.empty((n, nb, 5)),
+           "accelerometers": np.empty((n, len(sim.accelerometer_names)))}
     if matrices_every:
         m = len(range(0, n, matrices_every))
         out.update(stiffness=np.empty((m, 5, 5)), damping=np.empty((m, 5, 5)),
@@ -130,7 +134,7 @@ def simulate(cfg: SpindleConfig, n: int, matrices_every: int = 0
         while done < n:
             s = sim.run(min(batch, n - done), matrices_every)
             k = len(s.t)
-            for key in ("t", "q", "qd", "qdd", "bearing_loads"):
+            for key in ("t", "q", "qd", "qdd", "bearing_loads", "accelerometers"):
                 out[key][done:done + k] = getattr(s, key)
             if matrices_every:
                 j = len(s.matrix_rows)
@@ -144,7 +148,9 @@ def simulate(cfg: SpindleConfig, n: int, matrices_every: int = 0
         progress.close()
     wall = time.perf_counter() - start
     out["bearing_names"] = np.array(sim.rotor.bearing_names)
-    out["config_yaml"] = np.array(to_yaml(cfg))
+    out["accelerometer_names"] = np.array(sim.accelerometer_names, dtype=str)
+    out["config_yaml"] = np.array(to_yaml(cfg, frequencies=sim.rotor.operating_frequencies(
+        cfg.speed_rpm)))
     return out, wall, setup
 
 

@@ -11,6 +11,8 @@ the same way for every node.
 - A value given to the node is checked by the schema before it is declared (its one-line
   message, not rclpy's); a name the node does not know is an error, unless it came from a
   ``/**`` section of a params file, which every node reads: then it is only warned about.
+  Names under an ``ignore`` prefix (values a node publishes for others, e.g. derived ones, so
+  that a saved output reads back as a params file) are passed over with one info line.
 """
 from __future__ import annotations
 
@@ -67,28 +69,36 @@ def given(node: Node) -> dict[str, Any]:
 
 
 def check_names(node: Node, known: Iterable[str], shared: frozenset[str],
-                unknown: Callable[[str, Any], None] | None = None) -> None:
+                unknown: Callable[[str, Any], None] | None = None,
+                ignore: tuple[str, ...] = ()) -> None:
     """ConfigError for a name given to this node that is not in ``known`` (``unknown`` may
-    raise a more telling one first); a warning for those that came from a ``/**`` section."""
+    raise a more telling one first); a warning for those that came from a ``/**`` section;
+    one info line for the names starting with an ``ignore`` prefix."""
     values, known = given(node), set(known)
-    for name in sorted(set(values) - known - shared):
+    ignored = sorted(n for n in set(values) - known if n.startswith(ignore)) if ignore else []
+    if ignored:
+        prefixes = ", ".join(f"{p}*" for p in ignore if any(n.startswith(p) for n in ignored))
+        node.get_logger().info(f"ignoring {len(ignored)} parameters {prefixes} (derived "
+                               "values the node publishes, not settings)")
+    for name in sorted(set(values) - known - shared - set(ignored)):
         if not is_builtin(name):
             if unknown is not None:
                 unknown(name, values[name])
             raise ConfigError(f"unknown parameter '{name}'")
-    for name in sorted((set(values) & shared) - known):
+    for name in sorted((set(values) & shared) - known - set(ignored)):
         if not is_builtin(name):
             node.get_logger().warning(f"ignoring unknown parameter '{name}' (from a /** "
                                       "section)")
 
 
 def declare(node: Node, specs: Sequence[ParamSpec], shared: frozenset[str] = frozenset(),
-            unknown: Callable[[str, Any], None] | None = None) -> dict[str, Any]:
+            unknown: Callable[[str, Any], None] | None = None,
+            ignore: tuple[str, ...] = ()) -> dict[str, Any]:
     """Declare ``specs`` on ``node`` (see the module docstring) and keep their types for
     runtime changes; returns ``{name: value checked by the schema}`` (None: a spec without
-    default that was not given)."""
+    default that was not given). Names under an ``ignore`` prefix are not declared."""
     by_name = {s.name: s for s in specs}
-    check_names(node, by_name, shared, unknown)
+    check_names(node, by_name, shared, unknown, ignore)
     values = given(node)
     overrides = getattr(node, "_parameter_overrides", {})
     out = {}

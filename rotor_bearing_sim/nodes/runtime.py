@@ -60,12 +60,14 @@ class StoppableNode(Node):
     _specs: Mapping[str, ParamSpec] = {}
 
     def declare_schema(self, specs: Sequence[ParamSpec], shared: frozenset[str] = frozenset(),
-                       unknown: Callable[[str, Any], None] | None = None) -> dict[str, Any]:
-        """Declare ``specs`` as the node's parameters (:func:`.parameters.declare`); their
-        checked values. A runtime change to a value of the wrong type is then refused with the
-        schema's message (naming the parameter) rather than rclpy's."""
+                       unknown: Callable[[str, Any], None] | None = None,
+                       ignore: tuple[str, ...] = ()) -> dict[str, Any]:
+        """Declare ``specs`` as the node's parameters (:func:`.parameters.declare`; names under
+        an ``ignore`` prefix are passed over); their checked values. A runtime change to a
+        value of the wrong type is then refused with the schema's message (naming the
+        parameter) rather than rclpy's."""
         self._specs = {s.name: s for s in specs}
-        return parameters.declare(self, specs, shared, unknown)
+        return parameters.declare(self, specs, shared, unknown, ignore)
 
     def set_parameters_atomically(self, parameter_list):
         return (parameters.refusal(self._specs, parameter_list)

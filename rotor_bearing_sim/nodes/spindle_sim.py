@@ -21,8 +21,11 @@ are simulation time in s, except on /diagnostics):
     stiffness, damping        K^cg and D^cg (5 × 5) at the latest sample
     mass_center/pose_stamped  the latest sample (geometry_msgs/PoseStamped)
     /clock                    simulation time of the latest sample (if publish_clock)
-    /diagnostics              once a second: OK, WARN or ERROR with the reasons
-    spindle_config            the effective configuration as a params file (latched)
+    /diagnostics              once a second: OK, WARN or ERROR with the reasons, and the
+                              simulated faults (faults.<bearing>)
+    spindle_config            the effective configuration as a params file (latched), with
+                              every bearing's characteristic frequencies at the operating
+                              contact angle (characteristic_frequencies.<bearing>.<key>)
 
 The arrays are std_msgs/Float64MultiArray, one row per sample, columns named in the layout;
 ros2 topic echo prints them whole with --full-length.
@@ -31,6 +34,17 @@ Input: cutting_force (geometry_msgs/Wrench at the cutting nose, spindle frame, N
 until the next one; torque.z, about the spin axis, is ignored). Services: ~/reset
 (std_srvs/Trigger: back to the static equilibrium at rest, cutting force cleared) and ~/pause
 (std_srvs/SetBool: true pauses, false resumes).
+
+Runtime parameters (ros2 param set): speed_rpm, real_time_factor, the cutting limits and every
+bearing fault, e.g.
+
+    ros2 param set /spindle_sim bearings.left.faults.outer_race.depth 2.0e-5
+
+takes effect at the next sample and is republished on spindle_config and /diagnostics. Values
+that belong together (a waviness's orders, amplitudes and phases_deg) go in one
+set_parameters_atomically call. The sensor parameters are read-only (they shape the
+accelerometers topic). A params file may hold characteristic_frequencies.* (a saved
+spindle_config message): derived values, ignored.
 """
 from __future__ import annotations
 
@@ -54,9 +68,13 @@ from std_srvs.srv import SetBool, Trigger
 from .. import interface as topics
 from ..config import (
     BEARING_SPECS,
+    FAULT_SPECS,
+    FREQUENCIES_PREFIX,
     GLOBAL_SPECS,
     NODE_NAME,
     SENSOR_NAMES_SPEC,
+    SENSOR_PREFIX,
+    SENSOR_SPECS,
     SpindleConfig,
     global_spec,
     parse_parameters,
@@ -73,6 +91,7 @@ from ..interface import (
     SampleArray,
     accelerometer_columns,
     bearing_load_columns,
+    fault_summary,
 )
 from ..model import EquilibriumError
 from ..model.dynamics import DivergenceError, Simulator
@@ -202,20 +221,27 @@ class SpindleSimNode(StoppableNode):
         specs = [names_spec] + [s for s in specs_for(names, names_spec.name in given, sensors)
                                 if s.name != names_spec.name]
         values = self.declare_schema(specs, shared,
-                                     unknown=lambda n, v: validate_parameter(n, v, names))
+                                     unknown=lambda n, v: validate_parameter(n, v, names),
+                                     ignore=(FREQUENCIES_PREFIX + ".",))
         self._spec_names = set(values)
         return parse_parameters({n: v for n, v in values.items() if v is not None})
 
     def _on_set_parameters(self, params) -> SetParametersResult:
         """Validate a runtime change with the schema (read-only and range checks come first
-        from the descriptors); the reason names the parameter."""
+        from the descriptors); the reason names the parameter. A change that conflicts with
+        another parameter (a waviness's orders without its amplitudes) says so: such
+        parameters are set together, in one set_parameters_atomically call."""
         changes = {p.name: parameters.plain(p.value) for p in params
                    if p.name in self._spec_names}
         if changes:
             try:
                 self._pending = self.config.with_parameters(**changes)
             except ConfigError as e:
-                return SetParametersResult(successful=False, reason=str(e))
+                reason = str(e)
+                if not any(f"'{name}'" in reason for name in changes):
+                    reason = (f"{', '.join(changes)} refused: {reason}; set parameters that "
+                              "belong together in one set_parameters_atomically call")
+                return SetParametersResult(successful=False, reason=reason)
         return SetParametersResult(successful=True)
 
     def _on_parameters_set(self, params) -> None:
@@ -224,13 +250,21 @@ class SpindleSimNode(StoppableNode):
         faults = [b.faults for b in self.config.bearings]
         self.config, self._pending = self._pending, None
         self._sim.speed_rpm = self.config.speed_rpm
-        if faults != [b.faults for b in self.config.bearings]:
-            self._sim.set_faults(self.config)
+        changed = faults != [b.faults for b in self.config.bearings]
+        if changed:
+            self._sim.set_faults(self.config)  # from the next sample on
         self._publish_config()
-        self.get_logger().info("set " + ", ".join(f"{p.name} = {p.value!r}" for p in params))
+        text = "set " + ", ".join(f"{p.name} = {p.value!r}" for p in params)
+        if changed:
+            t = self._sim.time
+            text += f" from t = {t:.6f} s; faults: " + "; ".join(
+                f"{b.name}: {fault_summary(b.faults, t) or 'none'}" for b in self.config.bearings)
+        self.get_logger().info(text)
 
     def _publish_config(self) -> None:
-        self._config_pub.publish(String(data=to_yaml(self.config)))
+        """The configuration with every bearing's characteristic frequencies at α_p."""
+        frequencies = self._sim.rotor.operating_frequencies(self.config.speed_rpm)
+        self._config_pub.publish(String(data=to_yaml(self.config, frequencies=frequencies)))
 
     # --- inputs -----------------------------------------------------------------------------
     def _on_wrench(self, msg: Wrench) -> None:
@@ -397,6 +431,10 @@ class SpindleSimNode(StoppableNode):
             level, message = DiagnosticStatus.WARN, "; ".join(warnings)
         elif requested == 0.0:
             message += " (as fast as possible)"
+        faults = {b.name: fault_summary(b.faults, self._sim.time) for b in self.config.bearings}
+        faults = {name: text for name, text in faults.items() if text}
+        if faults and level != DiagnosticStatus.ERROR:
+            message += f"; simulated faults on {', '.join(faults)}"
         values = {
             "real_time_factor": f"{requested:g}",
             "achieved_real_time_factor": f"{achieved:.4g}",
@@ -407,6 +445,8 @@ class SpindleSimNode(StoppableNode):
             "samples_published": str(self._published),
             "speed_rpm": f"{self._sim.speed_rpm:g}",
             "paused": str(self._paused).lower(),
+            "faults": ", ".join(faults) or "none",
+            **{f"faults.{name}": text for name, text in faults.items()},
         }
         status = DiagnosticStatus(level=level, name=f"{self.get_name()}: twin", message=message,
                                   hardware_id=self.get_fully_qualified_name(),
@@ -432,8 +472,11 @@ class SpindleSimNode(StoppableNode):
 
 # --- command line ---------------------------------------------------------------------------
 def _help() -> str:
-    return usage(NODE_NAME, __doc__, [*GLOBAL_SPECS, *(
-        replace(s, name=f"bearings.<name>.{s.name}") for s in BEARING_SPECS)])
+    return usage(NODE_NAME, __doc__, [
+        *GLOBAL_SPECS, *(replace(s, name=f"bearings.<name>.{s.name}")
+                         for s in (*BEARING_SPECS, *FAULT_SPECS)),
+        replace(SENSOR_NAMES_SPEC, default=[a.name for a in SpindleConfig().sensors]),
+        *(replace(s, name=f"{SENSOR_PREFIX}.<name>.{s.name}") for s in SENSOR_SPECS)])
 
 
 def main(args=None) -> int:
