@@ -5,6 +5,7 @@ spindle_config, a fault injected at run time against the offline simulator, reje
 parameters, reset, pause, divergence, a recording of the accelerometers, and the exit paths."""
 from __future__ import annotations
 
+import json
 import math
 import os
 import signal
@@ -15,6 +16,7 @@ import time
 import numpy as np
 import pytest
 from mcap.reader import make_reader
+from mcap_ros2.decoder import DecoderFactory
 
 os.environ.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
 os.environ.setdefault("ROS_DOMAIN_ID", str(100 + os.getpid() % 100))
@@ -40,12 +42,15 @@ from std_msgs.msg import Float64MultiArray, String  # noqa: E402
 from std_srvs.srv import SetBool, Trigger  # noqa: E402
 
 from rotor_bearing_sim import interface as topics  # noqa: E402
+from rotor_bearing_sim import log_analysis  # noqa: E402
+from rotor_bearing_sim.cli import spindle_fft  # noqa: E402
 from rotor_bearing_sim.config import (  # noqa: E402
     config_from_yaml,
     frequencies_from_yaml,
     load_config,
 )
 from rotor_bearing_sim.interface import MatrixArray, SampleArray, unpack  # noqa: E402
+from rotor_bearing_sim.logs import McapLog  # noqa: E402
 from rotor_bearing_sim.model import Rotor  # noqa: E402
 from rotor_bearing_sim.model.bearing import Bearing  # noqa: E402
 from rotor_bearing_sim.model.dynamics import Simulator  # noqa: E402
@@ -473,6 +478,7 @@ def test_fault_set_at_runtime_acts_from_the_next_sample_as_offline():
         wait_until(lambda: config_from_yaml(g.config()) == faulty, "the fault republished")
         wait_until(lambda: g.diagnostics()[1].get("faults") == "left", "fault in diagnostics")
         status, values = g.diagnostics()
+        since = float(values["faults_since_s"])
         assert values["faults.left"] == "outer race spall 1 mm × 20 µm at 270°"
         assert "faults.right" not in values and "simulated faults on left" in status.message
         assert status.level == DiagnosticStatus.OK
@@ -486,10 +492,8 @@ def test_fault_set_at_runtime_acts_from_the_next_sample_as_offline():
     # sample indices: the probe may have missed the first messages
     i_l, i_a = round(loads[0, 0] * FS), round(acc[0, 0] * FS)
     end = min(i_l + loads.shape[0], i_a + acc.shape[0])
-    healthy = Simulator(cfg).run(end).bearing_loads.reshape(end, -1)
-    differs = np.abs(loads[:end - i_l, 1:] - healthy[i_l:]).max(axis=1) > 1e-6
-    k = i_l + int(np.argmax(differs))
-    assert differs.any() and k > max(i_l, round(received * FS)), (k, received)
+    k = round(since * FS)  # the sample from which the fault acts
+    assert since == pytest.approx(k / FS, abs=1e-6) and k > max(i_l, round(received * FS))
     assert k in firsts  # the first sample of a message: the tick after the change
     sim = Simulator(cfg)
     before = sim.run(k)
@@ -582,6 +586,52 @@ def test_rows_follow_the_sample_rate_in_real_time(procs):
     rows = sum(b.shape[0] for b in blocks[i0 + 1:])
     assert abs(rows - FS * (recv[-1] - recv[i0])) <= 0.01 * FS
     assert blocks[-1][-1, 0] - blocks[i0][-1, 0] == pytest.approx(rows / FS, abs=1e-9)
+
+
+def test_accelerometers_are_recorded_and_read_back(tmp_path, procs, capsys):
+    """The recorder takes the accelerometers by default; an independent reader (mcap with
+    mcap_ros2's CDR decoder) finds every sample of them, equal to the offline simulator's of
+    the recorded configuration (a spall on the left bearing); logs.McapLog and spindle_fft
+    read them in m/s²."""
+    out = tmp_path / "run.mcap"
+    recorder = subprocess.Popen([str(BIN / "mcap_recorder"), "--ros-args", "-p",
+                                 f"output:={out}"], stdout=subprocess.PIPE,
+                                stderr=subprocess.PIPE, text=True)
+    procs.append(recorder)
+    procs.append(start_twin("max_duration:=0.5", "real_time_factor:=0.0",
+                            "wait_for_subscribers:=1", f"{DEPTH}:=2.0e-5"))
+    _, err = procs[-1].communicate(timeout=2 * WAIT_S)
+    assert procs[-1].returncode == 0, err
+    recorder.send_signal(signal.SIGINT)
+    _, err = recorder.communicate(timeout=WAIT_S)
+    assert recorder.returncode == 0, err
+
+    blocks, labels = [], set()
+    with open(out, "rb") as f:
+        reader = make_reader(f, decoder_factories=[DecoderFactory()])
+        for _, _, _, msg in reader.iter_decoded_messages(topics=["/accelerometers"]):
+            rows, cols = msg.layout.dim
+            labels.add(cols.label)
+            blocks.append(np.asarray(msg.data).reshape(rows.size, cols.size))
+    assert labels == {"t,left_x,left_y,right_x,right_y"}
+    data = np.vstack(blocks)
+    n = round(0.5 * FS)
+    assert data.shape == (n, 5)
+    np.testing.assert_allclose(data[:, 0], np.arange(n) / FS, rtol=1e-9, atol=1e-12)
+
+    log = McapLog(out)
+    series = log.array(topics.ACCELEROMETERS)
+    np.testing.assert_array_equal(series.data, data)
+    assert (series.unit("left_y"), series.unit("t")) == ("m/s²", "s")
+    cfg = log.configs()[0][1]
+    assert cfg.bearing("left").faults.outer_race.depth == 2.0e-5
+    np.testing.assert_allclose(data[:, 1:], Simulator(cfg).run(n).accelerometers, rtol=1e-9,
+                               atol=1e-6)
+    assert log_analysis.analyse(log, topic=topics.ACCELEROMETERS).signal == "left_x"
+    assert spindle_fft.main([str(out), "--topic", topics.ACCELEROMETERS, "--column", "left_y",
+                             "--json"]) == 0
+    result = json.loads(capsys.readouterr().out)
+    assert (result["signal"], result["unit"], result["samples"]) == ("left_y", "m/s²", n)
 
 
 @pytest.mark.parametrize("sig", [signal.SIGTERM, signal.SIGINT])

@@ -189,6 +189,7 @@ class SpindleSimNode(StoppableNode):
         self._tick = self.create_timer(1.0 / twin.publish_rate, self._on_tick, clock=steady)
         self._diag = self.create_timer(DIAGNOSTICS_PERIOD_S, self._on_diagnostics, clock=steady)
         self._pending: SpindleConfig | None = None
+        self._faults_since = 0.0  # simulation time from which the current faults act, s
         self.add_on_set_parameters_callback(self._on_set_parameters)
         self.add_post_set_parameters_callback(self._on_parameters_set)
         self._publish_config()
@@ -253,6 +254,7 @@ class SpindleSimNode(StoppableNode):
         changed = faults != [b.faults for b in self.config.bearings]
         if changed:
             self._sim.set_faults(self.config)  # from the next sample on
+            self._faults_since = self._sim.time
         self._publish_config()
         text = "set " + ", ".join(f"{p.name} = {p.value!r}" for p in params)
         if changed:
@@ -446,6 +448,7 @@ class SpindleSimNode(StoppableNode):
             "speed_rpm": f"{self._sim.speed_rpm:g}",
             "paused": str(self._paused).lower(),
             "faults": ", ".join(faults) or "none",
+            "faults_since_s": f"{self._faults_since:.6f}",
             **{f"faults.{name}": text for name, text in faults.items()},
         }
         status = DiagnosticStatus(level=level, name=f"{self.get_name()}: twin", message=message,
