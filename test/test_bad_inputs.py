@@ -35,7 +35,31 @@ PARAMS_FILES = {
     "recorder_latin1.yaml": "mcap_recorder:\n  ros__parameters:\n    output: café\n".encode(
         "latin-1"),
     "player_broken.yaml": b"mcap_player:\n  ros__parameters: {rate: [1\n",
+    # faults and sensors
+    "sensor_bearing.yaml": (b"spindle_sim:\n  ros__parameters:\n    sensors:\n"
+                            b"      accelerometers:\n        names: [front_x]\n"
+                            b"        front_x: {bearing: front, direction: x}\n"),
+    "sensor_direction.yaml": (b"spindle_sim:\n  ros__parameters:\n    sensors:\n"
+                              b"      accelerometers:\n        left_x: {direction: w}\n"),
+    "sensor_mass.yaml": (b"spindle_sim:\n  ros__parameters:\n    sensors:\n"
+                         b"      accelerometers:\n        right_y: {mass: 0.0}\n"),
+    "fault_depth.yaml": (b"spindle_sim:\n  ros__parameters:\n    bearings:\n      left:\n"
+                         b"        faults: {outer_race: {depth: -1.0e-5}}\n"),
+    "fault_ball.yaml": (b"spindle_sim:\n  ros__parameters:\n    bearings:\n      right:\n"
+                        b"        faults: {ball: {depth: 1.0e-5, index: 17}}\n"),
+    "fault_waviness.yaml": (b"spindle_sim:\n  ros__parameters:\n    bearings:\n      left:\n"
+                            b"        faults:\n          inner_waviness: {orders: [15, 17], "
+                            b"amplitudes: [1.0e-6], phases_deg: [0.0, 0.0]}\n"),
 }
+#: (file, text of the one error line) for spindle_sim and spindle_simulate
+FAULT_SENSOR_FILES = [
+    ("sensor_bearing.yaml", "sensors.accelerometers.front_x.bearing"),
+    ("sensor_direction.yaml", "sensors.accelerometers.left_x.direction"),
+    ("sensor_mass.yaml", "sensors.accelerometers.right_y.mass"),
+    ("fault_depth.yaml", "bearings.left.faults.outer_race.depth"),
+    ("fault_ball.yaml", "bearings.right.faults.ball.index"),
+    ("fault_waviness.yaml", "bearings.left.faults.inner_waviness"),
+]
 
 
 def _log(path: Path) -> None:
@@ -187,6 +211,15 @@ ROWS = [
     ("mcap_player", ["--ros-args", "-p", "input:=good.mcap", "-p", "nonsense:=1"], "nonsense"),
     ("mcap_player", ["--ros-args", "--params-file", "player_broken.yaml"], "player_broken.yaml"),
     ("mcap_player", ["--ros-args", "-p", "input:=corrupt.mcap"], "corrupt.mcap"),
+    # faults and sensors in a params file: the twin and an offline tool
+    *[("spindle_sim", ["--ros-args", "--params-file", name, *SHORT], words)
+      for name, words in FAULT_SENSOR_FILES],
+    *[("spindle_simulate", ["--duration", "0.01", "--config", name], words)
+      for name, words in FAULT_SENSOR_FILES],
+    ("spindle_sim", ["--ros-args", "-p", "bearings.left.faults.cage_slip:=0.5", *SHORT],
+     "bearings.left.faults.cage_slip"),
+    ("spindle_simulate", ["--duration", "0.01", "-p", "sensors.accelerometers.names:=[]"],
+     "sensors.accelerometers.names"),
 ]
 
 

@@ -250,3 +250,47 @@ def test_help_into_a_closed_pipe_is_quiet(executable):
 def test_plain_text_strips_markup():
     assert plain_text("see :mod:`~a.b.c`, :func:`x <a.y>` and ``n``") == "see c, x and n"
     assert plain_text(":class:`a.B`") == "a.B"
+
+
+def test_fault_parameters_are_writable_and_sensor_parameters_read_only(twin):
+    """The fault parameters of every bearing are declared writable with their unit and range,
+    typed as the schema types them (waviness orders an integer array); a bad fault value is
+    refused naming it and changes nothing; the sensor parameters are read-only."""
+    depth = "bearings.left.faults.outer_race.depth"
+    d = twin.describe(depth)
+    assert not d.read_only and d.type == ParameterType.PARAMETER_DOUBLE and "[m]" in d.description
+    assert [(r.from_value, r.to_value) for r in d.floating_point_range] == [(0.0, 1e-3)]
+    d = twin.describe("bearings.right.faults.outer_waviness.orders")
+    assert not d.read_only and d.type == ParameterType.PARAMETER_INTEGER_ARRAY
+    for name in ("sensors.accelerometers.names", "sensors.accelerometers.left_x.bearing",
+                 "sensors.accelerometers.right_y.natural_frequency"):
+        assert twin.describe(name).read_only, name
+    result = twin.set(depth, ParameterValue(type=ParameterType.PARAMETER_INTEGER,
+                                            integer_value=0))
+    assert result.successful, result.reason
+    assert twin.get(depth).type == ParameterType.PARAMETER_DOUBLE
+    profile = "bearings.left.faults.outer_race.profile"
+    result = twin.set(profile, ParameterValue(type=ParameterType.PARAMETER_STRING,
+                                              string_value="jagged"))
+    assert not result.successful
+    assert (f"parameter '{profile}' = 'jagged': must be one of rectangular, half_sine"
+            in result.reason), result.reason
+    assert twin.get(profile).string_value == "rectangular"
+    result = twin.set(depth, ParameterValue(type=ParameterType.PARAMETER_STRING,
+                                            string_value="deep"))
+    assert not result.successful and f"parameter '{depth}' = 'deep'" in result.reason
+    result = twin.set("sensors.accelerometers.left_x.noise_rms", ParameterValue(
+        type=ParameterType.PARAMETER_DOUBLE, double_value=0.1))
+    assert not result.successful and "read-only" in result.reason, result.reason
+
+
+def test_twin_help_lists_the_fault_and_sensor_parameters():
+    res = subprocess.run([str(BIN / "spindle_sim"), "--help"], capture_output=True, text=True,
+                         timeout=WAIT_S)
+    assert res.returncode == 0
+    for name in ("bearings.<name>.faults.outer_race.depth", "bearings.<name>.faults.ball.index",
+                 "bearings.<name>.faults.inner_waviness.phases_deg",
+                 "bearings.<name>.faults.cage_slip", "sensors.accelerometers.names",
+                 "sensors.accelerometers.<name>.direction",
+                 "sensors.accelerometers.<name>.noise_rms", "set_parameters_atomically"):
+        assert name in res.stdout, name
