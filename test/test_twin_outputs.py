@@ -1,0 +1,163 @@
+"""What the twin's tools hand out about faults, sensors and fault frequencies: spindle_simulate's
+npz (accelerometers), spindle_modes' characteristic frequencies at α_p (closed form of
+CONVENTIONS.md), the accelerometer unit of a log's columns, the /diagnostics fault text, and the
+README's fault and sensor tables against the schema."""
+from __future__ import annotations
+
+import json
+import math
+import re
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from rotor_bearing_sim.cli import spindle_modes, spindle_simulate
+from rotor_bearing_sim.config import (
+    FAULT_SPECS,
+    FREQUENCY_KEYS,
+    SENSOR_SPECS,
+    AccelerometerConfig,
+    config_from_yaml,
+    frequencies_from_yaml,
+    load_config,
+)
+from rotor_bearing_sim.interface import ACCELEROMETERS, column_unit, fault_summary
+from rotor_bearing_sim.model.bearing import Bearing
+from rotor_bearing_sim.model.dynamics import Simulator
+
+README = Path(__file__).resolve().parent.parent / "README.md"
+
+
+def closed_form(bearing, speed_rpm: float, angle: float) -> dict[str, float]:
+    """f_s, f_c, BPFO, BPFI, BSF (Hz) of CONVENTIONS.md at contact angle ``angle`` (rad)."""
+    f_s = speed_rpm / 60.0
+    g = bearing.ball_diameter * math.cos(angle) / bearing.pitch_diameter
+    f_c = 0.5 * f_s * (1.0 - g)
+    nb = bearing.ball_count
+    return {"f_s": f_s, "f_c": f_c, "bpfo": nb * f_c, "bpfi": nb * (f_s - f_c),
+            "bsf": bearing.pitch_diameter / (2.0 * bearing.ball_diameter) * f_s * (1.0 - g * g)}
+
+
+def test_simulate_writes_the_accelerometers(tmp_path, capsys):
+    """The npz holds every sensor's reading (N × n_s, in the order of accelerometer_names),
+    those of the simulator of the same configuration, and a configuration text that reads
+    back with the characteristic frequencies."""
+    out = tmp_path / "run.npz"
+    sensors = "sensors.accelerometers"
+    args = ["--duration", "0.05", "--output", str(out), "-p", f"{sensors}.names:=[ry, lz]",
+            "-p", f"{sensors}.ry.bearing:=right", "-p", f"{sensors}.ry.direction:='y'",
+            "-p", f"{sensors}.lz.bearing:=left", "-p", f"{sensors}.lz.direction:=z",
+            "-p", "bearings.left.faults.outer_race.depth:=2.0e-5"]
+    assert spindle_simulate.main(args) == 0
+    assert "accelerometers" in capsys.readouterr().out
+    data = np.load(out)
+    n = round(0.05 * 25600)
+    assert data["accelerometers"].shape == (n, 2)
+    assert list(data["accelerometer_names"]) == ["ry", "lz"]
+    cfg = config_from_yaml(str(data["config_yaml"]))
+    assert [(a.name, a.bearing, a.direction) for a in cfg.sensors] == [
+        ("ry", "right", "y"), ("lz", "left", "z")]
+    np.testing.assert_array_equal(data["accelerometers"], Simulator(cfg).run(n).accelerometers)
+    assert set(frequencies_from_yaml(str(data["config_yaml"]))) == {"left", "right"}
+
+
+def test_modes_give_the_characteristic_frequencies_at_the_operating_angle(capsys):
+    """--json: per speed and bearing, the closed form at α_p (the angle that carries the
+    preload, Eq 23) and the angle named; the table shows them."""
+    cfg = load_config(overrides=["bearings.right.preload:=300.0"])
+    result = spindle_modes.analyse(cfg, [1000.0, 6000.0], "full", "equilibrium")
+    entries = result["characteristic_frequencies"]
+    assert [e["speed_rpm"] for e in entries] == [1000.0, 6000.0]
+    for entry in entries:
+        assert "alpha_p" in entry["contact_angle"]
+        for b in cfg.bearings:
+            values = entry["bearings"][b.name]
+            assert set(values) == set(FREQUENCY_KEYS)
+            alpha = math.radians(values["contact_angle_deg"])
+            model = Bearing(b)
+            a0 = math.radians(b.contact_angle_deg)
+            delta = model.unloaded_distance * (math.cos(a0) / math.cos(alpha) - 1.0)
+            assert model.hertz_constant * b.ball_count * delta ** 1.5 * math.sin(alpha) == \
+                pytest.approx(b.preload, rel=1e-9)
+            for key, value in closed_form(b, entry["speed_rpm"], alpha).items():
+                assert values[key] == pytest.approx(value, rel=1e-12), key
+    left, right = (entries[0]["bearings"][n]["contact_angle_deg"] for n in ("left", "right"))
+    assert right > left > 15.0  # more preload, a larger contact angle
+    assert spindle_modes.main(["-p", "bearings.right.preload:=300.0", "--speed-rpm", "1000",
+                               "--json"]) == 0
+    assert json.loads(capsys.readouterr().out)["characteristic_frequencies"][0]["bearings"][
+        "right"]["bpfo"] == pytest.approx(entries[0]["bearings"]["right"]["bpfo"], rel=1e-12)
+    assert spindle_modes.main(["--speed-rpm", "1000"]) == 0
+    text = capsys.readouterr().out
+    assert "characteristic frequencies at the operating contact angle alpha_p" in text
+    row = next(line for line in text.splitlines() if re.match(r"\s+1000\.0\s+left\s", line))
+    bpfo = closed_form(load_config().bearings[0], 1000.0,
+                       Bearing(load_config().bearings[0]).preload_contact_angle)["bpfo"]
+    assert f"{bpfo:.4f}" in row.split()
+
+
+def test_accelerometer_columns_are_in_metres_per_second_squared():
+    """Every sensor column of the accelerometers topic, in any namespace, whatever the sensor
+    is called (even like a DOF); the other topics' columns keep their units."""
+    for topic in (ACCELEROMETERS, "/accelerometers", "/machine_1/accelerometers"):
+        for column in ("left_x", "x", "housing.fz"):
+            assert column_unit(column, topic) == "m/s²"
+        assert column_unit("t", topic) == "s"
+    assert column_unit("x", "/mass_center/pose") == "m" and column_unit("x") == "m"
+    assert column_unit("left.fz", "/bearing_loads") == "N"
+    assert column_unit("left_x") == ""
+
+
+def test_fault_summary_states_each_kind():
+    cfg = load_config(overrides=[
+        "bearings.left.faults.outer_race.depth:=2.0e-5",
+        "bearings.left.faults.inner_race.depth:=1.0e-5",
+        "bearings.left.faults.inner_race.position_deg:=45.0",
+        "bearings.left.faults.inner_race.growth_rate:=1.0e-4",
+        "bearings.left.faults.inner_race.max_width:=0.002",
+        "bearings.left.faults.inner_race.profile:=half_sine",
+        "bearings.right.faults.ball.depth:=5.0e-6", "bearings.right.faults.ball.index:=3",
+        "bearings.right.faults.inner_waviness.orders:=[15, 17]",
+        "bearings.right.faults.inner_waviness.amplitudes:=[1.0e-6, -2.0e-6]",
+        "bearings.right.faults.inner_waviness.phases_deg:=[0.0, 0.0]",
+        "bearings.right.faults.ball_diameter_std:=5.0e-7",
+        "bearings.right.faults.cage_slip:=0.015"])
+    left, right = (b.faults for b in cfg.bearings)
+    assert fault_summary(left, 0.0) == (
+        "outer race spall 1 mm × 20 µm at 270°; inner race spall 1 mm × 10 µm at 45° on the "
+        "shaft, half-sine profile, growing 0.0001 m/s up to 2 mm")
+    assert "inner race spall 1.5 mm" in fault_summary(left, 5.0)  # 1 mm + 5 s × 0.1 mm/s
+    assert "inner race spall 2 mm" in fault_summary(left, 50.0)  # at max_width
+    assert fault_summary(right) == (
+        "ball 3 spall 1 mm × 5 µm; inner-race waviness orders 15, 17, amplitude up to 2 µm; "
+        "ball diameter std 0.5 µm; cage slip 1.5 %")
+    assert fault_summary(load_config().bearings[0].faults) == ""
+
+
+def _table(title_words: str) -> str:
+    """The README table whose header row starts with ``| parameter`` following the heading
+    line that contains ``title_words``."""
+    text = README.read_text(encoding="utf-8")
+    start = text.index(title_words)
+    block = text[text.index("| parameter", start):]
+    return block[:block.index("\n\n")]
+
+
+def test_readme_fault_and_sensor_tables_follow_the_schema():
+    """Every fault parameter of the schema is in the README's fault table (its group and its
+    field), every sensor parameter by its full name with its default."""
+    faults = _table("### Bearing faults and housing accelerometers")
+    for spec in FAULT_SPECS:
+        group, _, field = spec.name.removeprefix("faults.").rpartition(".")
+        rows = [r for r in faults.splitlines() if (group or field) in r and field in r]
+        assert rows, spec.name
+    sensors = _table("Each housing accelerometer is a single-DOF resonator")
+    default = AccelerometerConfig("s", "left", "x")
+    for spec in SENSOR_SPECS:
+        row = next((r for r in sensors.splitlines()
+                    if f"`sensors.accelerometers.<name>.{spec.name}`" in r), None)
+        assert row is not None, spec.name
+        if spec.default is not None:
+            assert f"| {getattr(default, spec.name):g} |" in row, row
+    assert "`sensors.accelerometers.names`" in sensors
