@@ -592,7 +592,7 @@ def test_accelerometers_are_recorded_and_read_back(tmp_path, procs, capsys):
     """The recorder takes the accelerometers by default; an independent reader (mcap with
     mcap_ros2's CDR decoder) finds every sample of them, equal to the offline simulator's of
     the recorded configuration (a spall on the left bearing); logs.McapLog and spindle_fft
-    read them in m/s²."""
+    read them in m/s²; mcap_player replays them unchanged."""
     out = tmp_path / "run.mcap"
     recorder = subprocess.Popen([str(BIN / "mcap_recorder"), "--ros-args", "-p",
                                  f"output:={out}"], stdout=subprocess.PIPE,
@@ -632,6 +632,16 @@ def test_accelerometers_are_recorded_and_read_back(tmp_path, procs, capsys):
                              "--json"]) == 0
     result = json.loads(capsys.readouterr().out)
     assert (result["signal"], result["unit"], result["samples"]) == ("left_y", "m/s²", n)
+
+    with Graph() as g:  # mcap_player replays them as recorded
+        procs.append(subprocess.Popen(
+            [str(BIN / "mcap_player"), "--ros-args", "-p", f"input:={out}", "-p",
+             "topics:=[/accelerometers]", "-p", "wait_for_subscribers:=1"],
+            stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True))
+        wait_until(lambda: g.count(topics.ACCELEROMETERS) >= len(blocks), "the replay")
+        columns, replayed = g.rows(topics.ACCELEROMETERS)
+    assert ",".join(columns) == "t,left_x,left_y,right_x,right_y"
+    np.testing.assert_array_equal(replayed, data)
 
 
 @pytest.mark.parametrize("sig", [signal.SIGTERM, signal.SIGINT])
