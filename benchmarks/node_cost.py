@@ -5,11 +5,12 @@
 2. The achieved real-time factor as fast as possible (real_time_factor 0), publishing included,
    from the twin's /diagnostics, without and with that subscriber.
 
-The twin runs as the console script in a subprocess (``-p NAME:=VALUE`` adds parameters, e.g.
-``publish_rate:=100.0``); this process is the subscriber. Targets at factor 1: at most 7 % of a
-core with no subscriber, 10 % with one.
+The twin runs as the console script in a subprocess, with its default four housing
+accelerometers (``-p NAME:=VALUE`` adds parameters, e.g. ``publish_rate:=100.0``; ``--faulty``
+adds an outer-race spall in the load zone and cage slip on the left bearing); this process is
+the subscriber. Targets at factor 1: at most 7 % of a core with no subscriber, 10 % with one.
 
-    .venv/bin/python benchmarks/node_cost.py [--seconds 10] [-p NAME:=VALUE ...]
+    .venv/bin/python benchmarks/node_cost.py [--seconds 10] [--faulty] [-p NAME:=VALUE ...]
 """
 from __future__ import annotations
 
@@ -38,6 +39,8 @@ ARRAY_TOPICS = (*interface.SAMPLE_TOPICS, *interface.MATRIX_TOPICS)
 TARGET_CPU = {False: 7.0, True: 10.0}
 CLOCK_TICKS = os.sysconf("SC_CLK_TCK")
 WARM_UP_S = 3.0  # start-up (imports, compiled-kernel cache) and discovery
+#: --faulty: a 1 mm × 20 µm outer-race spall at 270° (the load zone) and 1.5 % cage slip
+FAULTY = ("bearings.left.faults.outer_race.depth:=2.0e-5", "bearings.left.faults.cage_slip:=0.015")
 
 
 def cpu_seconds(pid: int) -> float:
@@ -141,11 +144,15 @@ def main(argv=None) -> int:
     p.add_argument("--seconds", type=float, default=10.0, help="measurement window, s")
     p.add_argument("-p", "--param", action="append", default=[], metavar="NAME:=VALUE",
                    help="a further parameter of the twin (repeatable)")
+    p.add_argument("--faulty", action="store_true", help="add an outer-race spall and cage "
+                   "slip on the left bearing: " + " ".join(FAULTY))
     args = p.parse_args(argv)
+    if args.faulty:
+        args.param = [*FAULTY, *args.param]
     extra = f", {' '.join(args.param)}" if args.param else ""
-    print(f"spindle_sim, default configuration{extra}, {args.seconds:g} s windows (targets at "
-          f"factor 1: <= {TARGET_CPU[False]:g} % of a core with no subscriber, "
-          f"<= {TARGET_CPU[True]:g} % with one)")
+    print(f"spindle_sim, default configuration (4 accelerometers){extra}, {args.seconds:g} s "
+          f"windows (targets at factor 1: <= {TARGET_CPU[False]:g} % of a core with no "
+          f"subscriber, <= {TARGET_CPU[True]:g} % with one)")
     for factor, label in (("1.0", "real-time factor 1"), ("0.0", "as fast as possible")):
         for subscribe in (False, True):
             cpu, achieved, mbps = measure(args.seconds, subscribe,
