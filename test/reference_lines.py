@@ -16,11 +16,22 @@ def contact_angle(bearing) -> float:
     return math.radians(bearing.contact_angle_deg)
 
 
-def bearing_lines(bearing, speed_rpm: float) -> dict[str, float]:
-    """f_s, f_c, f_o (BPFO), bpfi, bsf in Hz."""
+def bearing_lines(bearing, speed_rpm: float, angle: float | None = None) -> dict[str, float]:
+    """f_s, f_c, f_o (BPFO), bpfi, bsf in Hz at contact angle ``angle`` (rad; default the free
+    angle α_o)."""
     f_s = speed_rpm / 60.0
-    g = bearing.ball_diameter * math.cos(contact_angle(bearing)) / bearing.pitch_diameter
+    angle = contact_angle(bearing) if angle is None else angle
+    g = bearing.ball_diameter * math.cos(angle) / bearing.pitch_diameter
     f_c = 0.5 * f_s * (1.0 - g)
     nb = bearing.ball_count
     return {"f_s": f_s, "f_c": f_c, "f_o": nb * f_c, "bpfi": nb * (f_s - f_c),
             "bsf": bearing.pitch_diameter / (2.0 * bearing.ball_diameter) * f_s * (1.0 - g * g)}
+
+
+def axial_preload(bearing, angle: float, hertz_constant: float) -> float:
+    """The axial force Nb K̄ δ^1.5 sin α that a bearing's balls carry at contact angle ``angle``
+    (rad), δ = S_o (cos α_o / cos α − 1), S_o = (r_i + r_o − D_b) (Eq 23, consistent form): at the
+    operating angle α_p it equals the preload."""
+    so = bearing.inner_groove_radius + bearing.outer_groove_radius - bearing.ball_diameter
+    delta = so * (math.cos(contact_angle(bearing)) / math.cos(angle) - 1.0)
+    return bearing.ball_count * hertz_constant * delta ** 1.5 * math.sin(angle)

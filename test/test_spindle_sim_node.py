@@ -29,6 +29,7 @@ from rcl_interfaces.srv import SetParameters, SetParametersAtomically  # noqa: E
 from rclpy.executors import SingleThreadedExecutor  # noqa: E402
 from rclpy.node import Node  # noqa: E402
 from rclpy.parameter import Parameter  # noqa: E402
+from reference_lines import axial_preload, bearing_lines  # noqa: E402
 from ros_harness import (  # noqa: E402
     BIN,
     LATCHED,
@@ -415,16 +416,6 @@ def test_parameters_rejected_with_a_reason_and_applied_at_runtime():
 
 
 # --- characteristic frequencies and faults at run time -----------------------------------------
-def closed_form_lines(bearing, speed_rpm: float, angle: float) -> dict[str, float]:
-    """f_s, f_c, BPFO, BPFI, BSF (Hz) of CONVENTIONS.md at contact angle ``angle`` (rad)."""
-    f_s = speed_rpm / 60.0
-    g = bearing.ball_diameter * math.cos(angle) / bearing.pitch_diameter
-    f_c = 0.5 * f_s * (1.0 - g)
-    nb = bearing.ball_count
-    return {"f_s": f_s, "f_c": f_c, "bpfo": nb * f_c, "bpfi": nb * (f_s - f_c),
-            "bsf": bearing.pitch_diameter / (2.0 * bearing.ball_diameter) * f_s * (1.0 - g * g)}
-
-
 def test_spindle_config_carries_the_characteristic_frequencies_at_the_operating_angle(tmp_path):
     """Every bearing's f_s, f_c, BPFO, BPFI, BSF at α_p (which carries the preload: Eq 23,
     K̄ Nb δ^1.5 sin α_p = F_a with δ = S_o (cos α_o / cos α_p − 1)), republished with a speed
@@ -439,15 +430,13 @@ def test_spindle_config_carries_the_characteristic_frequencies_at_the_operating_
     second = frequencies_from_yaml(text)
     assert set(first) == set(second) == {"left", "right"}
     for b in cfg.bearings:
-        model = Bearing(b)
         alpha = math.radians(first[b.name]["contact_angle_deg"])
-        a0 = math.radians(b.contact_angle_deg)
-        delta = model.unloaded_distance * (math.cos(a0) / math.cos(alpha) - 1.0)
-        axial = model.hertz_constant * b.ball_count * delta ** 1.5 * math.sin(alpha)
-        assert axial == pytest.approx(b.preload, rel=1e-9) and alpha > a0
+        assert axial_preload(b, alpha, Bearing(b).hertz_constant) == pytest.approx(
+            b.preload, rel=1e-9) and alpha > math.radians(b.contact_angle_deg)
         for values, rpm in ((first, 1000.0), (second, 3000.0)):
             assert values[b.name]["contact_angle_deg"] == first[b.name]["contact_angle_deg"]
-            expected = closed_form_lines(b, rpm, alpha)
+            expected = bearing_lines(b, rpm, alpha)
+            expected["bpfo"] = expected.pop("f_o")
             for key, value in expected.items():
                 assert values[b.name][key] == pytest.approx(value, rel=1e-12), (rpm, key)
     saved = tmp_path / "spindle_config.yaml"

@@ -11,6 +11,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from reference_lines import axial_preload, bearing_lines
 
 from rotor_bearing_sim.cli import spindle_modes, spindle_simulate
 from rotor_bearing_sim.config import (
@@ -27,16 +28,6 @@ from rotor_bearing_sim.model.bearing import Bearing
 from rotor_bearing_sim.model.dynamics import Simulator
 
 README = Path(__file__).resolve().parent.parent / "README.md"
-
-
-def closed_form(bearing, speed_rpm: float, angle: float) -> dict[str, float]:
-    """f_s, f_c, BPFO, BPFI, BSF (Hz) of CONVENTIONS.md at contact angle ``angle`` (rad)."""
-    f_s = speed_rpm / 60.0
-    g = bearing.ball_diameter * math.cos(angle) / bearing.pitch_diameter
-    f_c = 0.5 * f_s * (1.0 - g)
-    nb = bearing.ball_count
-    return {"f_s": f_s, "f_c": f_c, "bpfo": nb * f_c, "bpfi": nb * (f_s - f_c),
-            "bsf": bearing.pitch_diameter / (2.0 * bearing.ball_diameter) * f_s * (1.0 - g * g)}
 
 
 def test_simulate_writes_the_accelerometers(tmp_path, capsys):
@@ -75,12 +66,11 @@ def test_modes_give_the_characteristic_frequencies_at_the_operating_angle(capsys
             values = entry["bearings"][b.name]
             assert set(values) == set(FREQUENCY_KEYS)
             alpha = math.radians(values["contact_angle_deg"])
-            model = Bearing(b)
-            a0 = math.radians(b.contact_angle_deg)
-            delta = model.unloaded_distance * (math.cos(a0) / math.cos(alpha) - 1.0)
-            assert model.hertz_constant * b.ball_count * delta ** 1.5 * math.sin(alpha) == \
-                pytest.approx(b.preload, rel=1e-9)
-            for key, value in closed_form(b, entry["speed_rpm"], alpha).items():
+            assert axial_preload(b, alpha, Bearing(b).hertz_constant) == pytest.approx(
+                b.preload, rel=1e-9)
+            expected = bearing_lines(b, entry["speed_rpm"], alpha)
+            expected["bpfo"] = expected.pop("f_o")
+            for key, value in expected.items():
                 assert values[key] == pytest.approx(value, rel=1e-12), key
     left, right = (entries[0]["bearings"][n]["contact_angle_deg"] for n in ("left", "right"))
     assert right > left > 15.0  # more preload, a larger contact angle
@@ -92,8 +82,8 @@ def test_modes_give_the_characteristic_frequencies_at_the_operating_angle(capsys
     text = capsys.readouterr().out
     assert "characteristic frequencies at the operating contact angle alpha_p" in text
     row = next(line for line in text.splitlines() if re.match(r"\s+1000\.0\s+left\s", line))
-    bpfo = closed_form(load_config().bearings[0], 1000.0,
-                       Bearing(load_config().bearings[0]).preload_contact_angle)["bpfo"]
+    left = load_config().bearings[0]
+    bpfo = bearing_lines(left, 1000.0, Bearing(left).preload_contact_angle)["f_o"]
     assert f"{bpfo:.4f}" in row.split()
 
 
