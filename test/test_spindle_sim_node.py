@@ -59,6 +59,7 @@ from rotor_bearing_sim.nodes import stop_request  # noqa: E402
 from rotor_bearing_sim.nodes.spindle_sim import SpindleSimNode  # noqa: E402
 
 FS = 25600.0  # default sample rate, samples/s
+DEPTH = "bearings.left.faults.outer_race.depth"
 ARRAY_TOPICS = (*topics.SAMPLE_TOPICS, *topics.MATRIX_TOPICS)
 OTHER_TOPICS = {topics.POSE_STAMPED: PoseStamped, topics.CLOCK: Clock,
                 topics.DIAGNOSTICS: DiagnosticArray}
@@ -421,7 +422,7 @@ def test_spindle_config_carries_the_characteristic_frequencies_at_the_operating_
     K̄ Nb δ^1.5 sin α_p = F_a with δ = S_o (cos α_o / cos α_p − 1)), republished with a speed
     set at run time; the message text, fed back as a params file, starts the twin."""
     cfg = load_config()
-    with Graph({"real_time_factor": 0.5}) as g:
+    with Graph({"real_time_factor": 0.5, DEPTH: 1e-5}) as g:  # a fault: also in the file
         wait_until(lambda: g.count(topics.CONFIG) >= 1, "spindle_config")
         first = frequencies_from_yaml(g.config())
         assert g.set_parameter("speed_rpm", 3000.0).successful
@@ -446,10 +447,8 @@ def test_spindle_config_carries_the_characteristic_frequencies_at_the_operating_
                          capture_output=True, text=True, timeout=WAIT_S)
     assert res.returncode == 0, res.stderr
     assert "ignoring 12 parameters characteristic_frequencies.*" in res.stderr
-    assert "at 3000 rpm" in res.stderr
-
-
-DEPTH = "bearings.left.faults.outer_race.depth"
+    assert "at 3000 rpm" in res.stderr and "faults on left: outer race spall 1 mm × 10 µm" \
+        in res.stderr
 
 
 def test_fault_set_at_runtime_acts_from_the_next_sample_as_offline():

@@ -197,7 +197,10 @@ class SpindleSimNode(StoppableNode):
             f"twin of {len(self.config.bearings)} bearings at {self.config.speed_rpm:g} rpm: "
             f"{self._sim.sample_rate:g} samples/s, messages at {twin.publish_rate:g} Hz, "
             f"real_time_factor {twin.real_time_factor:g}"
-            + (f", for {twin.max_duration:g} s" if self._end_index else ""))
+            + (f", for {twin.max_duration:g} s" if self._end_index else "")
+            + f"; {len(self._sim.accelerometer_names)} accelerometers"
+            + "".join(f"; faults on {b.name}: {fault_summary(b.faults)}"
+                      for b in self.config.bearings if fault_summary(b.faults)))
 
     def _publisher(self, msg_type, topic: str, qos):
         """A publisher without the default QoS-event handlers (a subscriber with incompatible
