@@ -456,8 +456,9 @@ def test_spindle_simulate_text_summary_and_exact_output_name(tmp_path):
     assert res.returncode == 0, res.stderr
     assert (tmp_path / "plain").exists() and not (tmp_path / "plain.npz").exists()
     assert "256 samples at 25600 Hz" in res.stdout and "real time" in res.stdout
-    assert sorted(np.load(tmp_path / "plain")) == ["bearing_loads", "bearing_names",
-                                                   "config_yaml", "q", "qd", "qdd", "t"]
+    assert sorted(np.load(tmp_path / "plain")) == [
+        "accelerometer_names", "accelerometers", "bearing_loads", "bearing_names", "config_yaml",
+        "q", "qd", "qdd", "t"]
 
 
 def test_spindle_simulate_divergence_is_one_line_and_exit_1(tmp_path):
