@@ -24,10 +24,11 @@ OUT      ?= demo_output
 
 setup: $(STAMP)
 
-$(STAMP): setup.py requirements/ros-pypi.txt requirements/test.txt
+$(STAMP): setup.py requirements/ros-pypi.txt requirements/test.txt requirements/dataset.txt
 	$(PYTHON) -m venv $(VENV)
 	$(BIN)/pip install -q --upgrade pip
-	$(BIN)/pip install -q -r requirements/ros-pypi.txt -r requirements/test.txt
+	$(BIN)/pip install -q -r requirements/ros-pypi.txt -r requirements/test.txt \
+		-r requirements/dataset.txt
 	$(BIN)/pip install -q -e . --config-settings editable_mode=compat
 	touch $(STAMP)
 

@@ -17,6 +17,7 @@ EXECUTABLES = {
     "spindle_fft": "rotor_bearing_sim.cli.spindle_fft:main",
     "spindle_reproduce": "rotor_bearing_sim.cli.spindle_reproduce:main",
     "spindle_demo": "rotor_bearing_sim.cli.spindle_demo:main",
+    "spindle_dataset": "rotor_bearing_sim.cli.spindle_dataset:main",
 }
 
 
@@ -34,6 +35,7 @@ setup(
         ("share/ament_index/resource_index/packages", [f"resource/{PACKAGE}"]),
         (f"share/{PACKAGE}", ["package.xml"]),
         (f"share/{PACKAGE}/config", sorted(glob("config/*.yaml"))),
+        (f"share/{PACKAGE}/config/studies", sorted(glob("config/studies/*.yaml"))),
         (f"share/{PACKAGE}/launch", sorted(glob("launch/*.launch.py"))),
     ],
     python_requires=">=3.10",
@@ -53,6 +55,7 @@ setup(
     extras_require={
         "ros-pypi": requirements("ros-pypi"),
         "test": requirements("test"),
+        "dataset": requirements("dataset"),
     },
     zip_safe=True,
     maintainer="rotor_bearing_sim maintainers",

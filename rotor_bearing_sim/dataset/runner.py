@@ -1,0 +1,189 @@
+"""Running one case, in whichever process a scheduler gives it: the simulation
+(``Simulator(config).run``), the monitor library's analysis of every accelerometer, the case
+file and its record. Everything a case computes comes from its configuration (its
+``faults.seed`` included), never from the worker's state, so its arrays are the same on any
+worker."""
+from __future__ import annotations
+
+import math
+import os
+import time
+from dataclasses import dataclass
+from typing import Any, Callable
+
+import numpy as np
+
+from .. import interface
+from ..config import DOF_NAMES, LOAD_NAMES, SpindleConfig, to_yaml
+from ..model import EquilibriumError
+from ..model.dynamics import DivergenceError, Samples, Simulator
+from ..model.sensors import default_accelerometers
+from ..monitoring import FAULTS, FaultFrequencies, analyse
+from . import store
+from .cases import Case, labels
+from .mcap_case import write_mcap
+
+#: simulated seconds per Simulator.run call (bounds the batch's temporary arrays)
+BATCH_S = 1.0
+#: the indicators of each accelerometer in the manifest, ``<sensor>.<name>``
+INDICATORS = ("rms", "peak", "crest", "kurtosis", "band_rms", "band_kurtosis", "band_lo_hz",
+              "band_hi_hz", *(f"{k}_db" for k in FAULTS), "status")
+
+
+@dataclass(frozen=True)
+class Signal:
+    """A recordable signal: its twin topic, its columns (besides ``t``) and units for a
+    simulator, and its values (N × columns) of a batch."""
+
+    topic: str
+    columns: Callable[[Simulator], list[str]]
+    values: Callable[[Samples], np.ndarray]
+    decimated: bool = False  # at the rows of the matrices (stiffness_decimation)
+
+
+def _stiffness_columns(sim: Simulator) -> list[str]:
+    return interface.STIFFNESS_COLUMNS.split(",")[1:]
+
+
+SIGNALS: dict[str, Signal] = {
+    "accelerometers": Signal("accelerometers", lambda sim: list(sim.accelerometer_names),
+                             lambda s: s.accelerometers),
+    "pose": Signal(interface.POSE, lambda sim: list(DOF_NAMES), lambda s: s.q),
+    "acceleration": Signal(interface.ACCELERATION,
+                           lambda sim: interface.ACCELERATION_COLUMNS.split(",")[1:],
+                           lambda s: s.qdd),
+    "bearing_loads": Signal(interface.BEARING_LOADS,
+                            lambda sim: [f"{b}.{f}" for b in sim.rotor.bearing_names
+                                         for f in LOAD_NAMES],
+                            lambda s: s.bearing_loads.reshape(len(s.t), -1)),
+    "stiffness": Signal(interface.STIFFNESS_SAMPLES, _stiffness_columns,
+                        lambda s: s.stiffness.reshape(len(s.stiffness), -1), decimated=True),
+}
+
+
+def column_units(name: str, columns: list[str]) -> list[str]:
+    if name == "accelerometers":
+        return ["m/s²"] * len(columns)
+    return [interface.column_unit(c) for c in columns]
+
+
+@dataclass(frozen=True)
+class Task:
+    """What a worker needs to run a case: the case, the study's recorded ``signals``,
+    ``duration`` and ``settle`` (s), the output directory and format."""
+
+    case: Case
+    signals: tuple[str, ...]
+    duration: float
+    settle: float
+    out: str
+    format: str
+
+
+def simulator(cfg: SpindleConfig) -> Simulator:
+    """The case's simulator, with the housing accelerometers."""
+    return Simulator(cfg, accelerometers=default_accelerometers([b.name for b in cfg.bearings]))
+
+
+def _simulate(sim: Simulator, n: int, signals: tuple[str, ...], every: int
+              ) -> tuple[np.ndarray, dict[str, np.ndarray], np.ndarray, np.ndarray]:
+    """``n`` samples in batches: times, each signal's values (the decimated ones at
+    ``matrix_t``), the matrix times and the accelerometers (N × n_s)."""
+    batch = max(1, int(round(BATCH_S * sim.sample_rate)))
+    t, acc = np.empty(n), np.empty((n, len(sim.accelerometers)))
+    parts: dict[str, list[np.ndarray]] = {s: [] for s in signals}
+    matrix_t = []
+    done = 0
+    while done < n:
+        s = sim.run(min(batch, n - done), every)
+        k = len(s.t)
+        t[done:done + k] = s.t
+        acc[done:done + k] = s.accelerometers
+        for name in signals:
+            parts[name].append(SIGNALS[name].values(s))
+        if every:
+            matrix_t.append(s.t[s.matrix_rows])
+        done += k
+    values = {name: np.concatenate(p) for name, p in parts.items()}
+    return t, values, np.concatenate(matrix_t) if every else np.empty(0), acc
+
+
+def _indicators(sim: Simulator, acc: np.ndarray) -> dict[str, Any]:
+    """``<sensor>.<indicator>`` of :data:`INDICATORS` (NaN where the analysis cannot run,
+    e.g. at speed 0 or with too few samples: ``analysis_error`` says why)."""
+    out: dict[str, Any] = {}
+    errors = []
+    bearings = {b.name: b for b in sim.rotor.bearings}
+    for i, a in enumerate(sim.accelerometers):
+        row: dict[str, Any] = dict.fromkeys(INDICATORS, math.nan)
+        row["status"] = ""
+        try:
+            cf = bearings[a.bearing].operating_frequencies(sim.speed_rpm)
+            result = analyse(acc[:, i], sim.sample_rate,
+                             FaultFrequencies(cf.shaft, cf.cage, cf.bpfo, cf.bpfi, cf.bsf))
+        except ValueError as e:
+            errors.append(f"{a.name}: {e}")
+        else:
+            raw, band = result.raw, result.band_passed
+            row.update(rms=raw.rms, peak=raw.peak, crest=raw.crest, kurtosis=raw.kurtosis,
+                       band_rms=band.rms, band_kurtosis=band.kurtosis,
+                       band_lo_hz=result.band_hz[0], band_hi_hz=result.band_hz[1],
+                       status=result.assessment.status,
+                       **{f"{k}_db": level.level_db for k, level in result.levels.items()})
+        out.update({f"{a.name}.{k}": v for k, v in row.items()})
+    out["analysis_error"] = "; ".join(errors)
+    return out
+
+
+def compute(task: Task) -> dict[str, Any]:
+    """Run ``task``'s case, write its file and record; returns the record (a divergence or a
+    configuration without static equilibrium: status ``failed`` with the reason)."""
+    case, cfg = task.case, task.case.config
+    start = time.perf_counter()
+    record: dict[str, Any] = {"id": case.id, "index": case.index, "status": "ok",
+                              "reason": "", "file": "", **case.varied, **labels(cfg),
+                              "faults.seed": cfg.faults.seed}
+    timings = dict.fromkeys(("setup_s", "simulate_s", "analyse_s", "write_s"), 0.0)
+    try:
+        sim = simulator(cfg)
+        every = cfg.twin.stiffness_decimation if "stiffness" in task.signals else 0
+        sim.run(0, every)  # compiles the integrator or loads it from the cache
+        timings["setup_s"] = time.perf_counter() - start
+        fs = sim.sample_rate
+        mark = time.perf_counter()
+        settle = int(round(task.settle * fs))
+        while settle > 0:
+            settle -= len(sim.run(min(settle, int(BATCH_S * fs) or 1)).t)
+        t, values, matrix_t, acc = _simulate(sim, int(round(task.duration * fs)),
+                                             task.signals, every)
+        timings["simulate_s"] = time.perf_counter() - mark
+    except (DivergenceError, EquilibriumError) as e:
+        record.update(status="failed", reason=str(e), wall_time_s=time.perf_counter() - start,
+                      **timings)
+        store.write_record(task.out, record)
+        return record
+    mark = time.perf_counter()
+    record.update(_indicators(sim, acc))
+    timings["analyse_s"] = time.perf_counter() - mark
+    mark = time.perf_counter()
+    path = store.case_file(task.out, case.id, task.format)
+    config_yaml = to_yaml(cfg)
+    columns = {name: SIGNALS[name].columns(sim) for name in task.signals}
+    if task.format == "mcap":
+        write_mcap(path, config_yaml,
+                   {SIGNALS[name].topic: (",".join(["t", *columns[name]]),
+                                          matrix_t if SIGNALS[name].decimated else t,
+                                          values[name]) for name in task.signals},
+                   1.0 / cfg.twin.publish_rate, float(t[0]) if len(t) else 0.0)
+    else:
+        store.write_hdf5(path, case.id, config_yaml, t, {
+            name: (matrix_t if SIGNALS[name].decimated else None, values[name], columns[name],
+                   column_units(name, columns[name])) for name in task.signals})
+    timings["write_s"] = time.perf_counter() - mark
+    record.update(file=os.path.relpath(path, task.out), samples=len(t),
+                  bytes=path.stat().st_size, raw_bytes=sum(v.nbytes for v in values.values())
+                  + t.nbytes + matrix_t.nbytes * any(SIGNALS[s].decimated for s in task.signals),
+                  wall_time_s=time.perf_counter() - start, **timings)
+    store.write_record(task.out, record)
+    return record
+

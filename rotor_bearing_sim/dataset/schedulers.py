@@ -1,0 +1,93 @@
+"""Where the cases run: a local process pool (the default) or a Dask distributed cluster.
+Both yield each case's record as it finishes and, when left early (an interrupt), stop what
+is still running: the finished cases stay written, a case cut short leaves only a temporary
+file that the next run removes."""
+from __future__ import annotations
+
+import os
+import signal
+import threading
+import time
+from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
+from concurrent.futures.process import BrokenProcessPool
+from multiprocessing import get_context
+from typing import Any, Generator, Sequence
+
+from .runner import Task, compute
+
+#: how often a pool worker checks that the study's process is still there, s
+PARENT_CHECK_S = 1.0
+
+
+class SchedulerError(RuntimeError):
+    """The scheduler cannot run the cases (a worker died, the cluster is unreachable)."""
+
+
+def _watch_parent(parent: int) -> None:
+    while True:
+        time.sleep(PARENT_CHECK_S)
+        if os.getppid() != parent:  # the study's process died (e.g. SIGKILL): stop too
+            os._exit(1)
+
+
+def _start_worker(parent: int) -> None:
+    """A pool worker ignores Ctrl-C (the study's process stops it) and ends when the study's
+    process is gone."""
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    threading.Thread(target=_watch_parent, args=(parent,), daemon=True).start()
+
+
+def local_pool(tasks: Sequence[Task], workers: int) -> Generator[dict[str, Any], None, None]:
+    """Run ``tasks`` on ``workers`` local processes (started afresh: spawn), at most
+    ``workers`` submitted at a time."""
+    pool = ProcessPoolExecutor(workers, mp_context=get_context("spawn"),
+                               initializer=_start_worker, initargs=(os.getpid(),))
+    pending = iter(tasks)
+    running = set()
+    try:
+        while True:
+            while len(running) < 2 * workers:
+                task = next(pending, None)
+                if task is None:
+                    break
+                running.add(pool.submit(compute, task))
+            if not running:
+                return
+            done, running = wait(running, return_when=FIRST_COMPLETED)
+            for future in done:
+                try:
+                    yield future.result()
+                except BrokenProcessPool:
+                    raise SchedulerError("a worker process died (killed?); the finished cases "
+                                         "are kept: run again with --resume") from None
+    finally:
+        processes = list(getattr(pool, "_processes", {}).values())
+        pool.shutdown(wait=False, cancel_futures=True)
+        for p in processes:  # a case still running is abandoned
+            p.terminate()
+        for p in processes:
+            p.join()
+
+
+def dask_cluster(tasks: Sequence[Task], address: str) -> Generator[dict[str, Any], None, None]:
+    """Run ``tasks`` on the Dask distributed cluster at ``address`` (``tcp://host:port``) whose
+    workers can import this package and write to the output directory."""
+    from distributed import Client, KilledWorker, as_completed
+
+    try:
+        client = Client(address, timeout=10, set_as_default=False)
+    except OSError as e:
+        raise SchedulerError(f"--scheduler {address}: cannot connect ({e})") from None
+    futures = []
+    try:
+        futures = client.map(compute, list(tasks), pure=False)
+        for future in as_completed(futures, loop=client.loop):
+            try:
+                yield future.result()
+            except KilledWorker as e:
+                raise SchedulerError(f"the cluster's workers died running a case ({e}); the "
+                                     "finished cases are kept: run again with --resume") \
+                    from None
+    finally:
+        client.cancel(futures)
+        client.close()
