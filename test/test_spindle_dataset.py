@@ -20,10 +20,11 @@ import pytest
 import yaml
 
 from rotor_bearing_sim.cli import spindle_dataset
+from rotor_bearing_sim.config import config_from_yaml, frequencies_from_yaml
 from rotor_bearing_sim.dataset import store
 from rotor_bearing_sim.dataset.build import build
 from rotor_bearing_sim.dataset.cases import case_seed, expand
-from rotor_bearing_sim.dataset.runner import simulator
+from rotor_bearing_sim.model.dynamics import Simulator
 from rotor_bearing_sim.dataset.study import StudyError, parse_study, read_study
 
 BIN = Path(sys.executable).parent
@@ -124,7 +125,7 @@ def test_case_files_hold_the_simulation_with_units_and_configuration(local_run):
     to at most 1.2 × the raw bytes, with column names, units and the whole configuration."""
     cases = expand(read_study(local_run.parent / "study.yaml"))
     case = cases[5]
-    sim = simulator(case.config)
+    sim = Simulator(case.config)
     s = sim.run(round(0.5 * sim.sample_rate), case.config.twin.stiffness_decimation)
     path = local_run / store.CASES / f"{case.id}.h5"
     with h5py.File(path) as f:
@@ -134,6 +135,8 @@ def test_case_files_hold_the_simulation_with_units_and_configuration(local_run):
         assert np.array_equal(f["stiffness"][...], s.stiffness.reshape(-1, 25))
         assert np.array_equal(f["stiffness_t"][...], s.t[s.matrix_rows])
         assert list(f["accelerometers"].attrs["columns"]) == list(sim.accelerometer_names)
+        assert list(f["accelerometers"].attrs["columns"]) == ["left_x", "left_y", "right_x",
+                                                              "right_y"]
         assert set(f["accelerometers"].attrs["units"]) == {"m/s²"}
         assert list(f["bearing_loads"].attrs["columns"])[:3] == ["left.fx", "left.fy",
                                                                 "left.fz"]
@@ -141,9 +144,9 @@ def test_case_files_hold_the_simulation_with_units_and_configuration(local_run):
         assert list(f["stiffness"].attrs["units"])[:4] == ["N/m"] * 3 + ["N/rad"]
         assert f["accelerometers"].compression == "gzip" and f["accelerometers"].chunks
         raw = sum(f[name].size * f[name].dtype.itemsize for name in f)
-        from rotor_bearing_sim.config import config_from_yaml
-
         assert config_from_yaml(f.attrs["config_yaml"]) == case.config
+        assert frequencies_from_yaml(f.attrs["config_yaml"]) == \
+            sim.rotor.operating_frequencies(case.config.speed_rpm)
     assert os.path.getsize(path) <= 1.2 * raw
 
 
@@ -261,7 +264,7 @@ def test_a_diverging_case_is_recorded_and_mcap_cases_replay(tmp_path):
     assert failed["status"] == "failed" and "diverged" in failed["reason"]
     assert failed["file"] == ""
     path = tmp_path / "out" / records[cases[0].id]["file"]
-    sim = simulator(cases[0].config)
+    sim = Simulator(cases[0].config)
     s = sim.run(round(0.3 * sim.sample_rate))
     log = McapLog(path)
     acc = log.array("accelerometers")

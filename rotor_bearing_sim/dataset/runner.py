@@ -17,7 +17,6 @@ from .. import interface
 from ..config import DOF_NAMES, LOAD_NAMES, SpindleConfig, to_yaml
 from ..model import EquilibriumError
 from ..model.dynamics import DivergenceError, Samples, Simulator
-from ..model.sensors import default_accelerometers
 from ..monitoring import FAULTS, FaultFrequencies, analyse
 from . import store
 from .cases import Case, labels
@@ -46,7 +45,9 @@ def _stiffness_columns(sim: Simulator) -> list[str]:
 
 
 SIGNALS: dict[str, Signal] = {
-    "accelerometers": Signal("accelerometers", lambda sim: list(sim.accelerometer_names),
+    "accelerometers": Signal(interface.ACCELEROMETERS,
+                             lambda sim: interface.accelerometer_columns(
+                                 sim.accelerometer_names).split(",")[1:],
                              lambda s: s.accelerometers),
     "pose": Signal(interface.POSE, lambda sim: list(DOF_NAMES), lambda s: s.q),
     "acceleration": Signal(interface.ACCELERATION,
@@ -63,7 +64,7 @@ SIGNALS: dict[str, Signal] = {
 
 def column_units(name: str, columns: list[str]) -> list[str]:
     if name == "accelerometers":
-        return ["m/s²"] * len(columns)
+        return [interface.ACCELEROMETER_UNIT] * len(columns)
     return [interface.column_unit(c) for c in columns]
 
 
@@ -78,11 +79,6 @@ class Task:
     settle: float
     out: str
     format: str
-
-
-def simulator(cfg: SpindleConfig) -> Simulator:
-    """The case's simulator, with the housing accelerometers."""
-    return Simulator(cfg, accelerometers=default_accelerometers([b.name for b in cfg.bearings]))
 
 
 def _simulate(sim: Simulator, n: int, signals: tuple[str, ...], every: int
@@ -108,19 +104,21 @@ def _simulate(sim: Simulator, n: int, signals: tuple[str, ...], every: int
     return t, values, np.concatenate(matrix_t) if every else np.empty(0), acc
 
 
-def _indicators(sim: Simulator, acc: np.ndarray) -> dict[str, Any]:
-    """``<sensor>.<indicator>`` of :data:`INDICATORS` (NaN where the analysis cannot run,
-    e.g. at speed 0 or with too few samples: ``analysis_error`` says why)."""
+def _indicators(sim: Simulator, acc: np.ndarray,
+                frequencies: dict[str, dict[str, float]]) -> dict[str, Any]:
+    """``<sensor>.<indicator>`` of :data:`INDICATORS` for the accelerometers' readings ``acc``
+    (N × n_s) and the bearings' characteristic ``frequencies`` at the operating contact angle
+    (NaN where the analysis cannot run, e.g. at speed 0 or with too few samples:
+    ``analysis_error`` says why)."""
     out: dict[str, Any] = {}
     errors = []
-    bearings = {b.name: b for b in sim.rotor.bearings}
     for i, a in enumerate(sim.accelerometers):
         row: dict[str, Any] = dict.fromkeys(INDICATORS, math.nan)
         row["status"] = ""
         try:
-            cf = bearings[a.bearing].operating_frequencies(sim.speed_rpm)
-            result = analyse(acc[:, i], sim.sample_rate,
-                             FaultFrequencies(cf.shaft, cf.cage, cf.bpfo, cf.bpfi, cf.bsf))
+            freqs = FaultFrequencies(**{k: v for k, v in frequencies[a.bearing].items()
+                                        if k != "contact_angle_deg"})
+            result = analyse(acc[:, i], sim.sample_rate, freqs)
         except ValueError as e:
             errors.append(f"{a.name}: {e}")
         else:
@@ -145,7 +143,7 @@ def compute(task: Task) -> dict[str, Any]:
                               "faults.seed": cfg.faults.seed}
     timings = dict.fromkeys(("setup_s", "simulate_s", "analyse_s", "write_s"), 0.0)
     try:
-        sim = simulator(cfg)
+        sim = Simulator(cfg)
         every = cfg.twin.stiffness_decimation if "stiffness" in task.signals else 0
         sim.run(0, every)  # compiles the integrator or loads it from the cache
         timings["setup_s"] = time.perf_counter() - start
@@ -163,11 +161,12 @@ def compute(task: Task) -> dict[str, Any]:
         store.write_record(task.out, record)
         return record
     mark = time.perf_counter()
-    record.update(_indicators(sim, acc))
+    frequencies = sim.rotor.operating_frequencies(sim.speed_rpm)
+    record.update(_indicators(sim, acc, frequencies))
     timings["analyse_s"] = time.perf_counter() - mark
     mark = time.perf_counter()
     path = store.case_file(task.out, case.id, task.format)
-    config_yaml = to_yaml(cfg)
+    config_yaml = to_yaml(cfg, frequencies=frequencies)
     columns = {name: SIGNALS[name].columns(sim) for name in task.signals}
     if task.format == "mcap":
         write_mcap(path, config_yaml,
