@@ -35,6 +35,11 @@ PARAMS_FILES = {
     "recorder_latin1.yaml": "mcap_recorder:\n  ros__parameters:\n    output: café\n".encode(
         "latin-1"),
     "player_broken.yaml": b"mcap_player:\n  ros__parameters: {rate: [1\n",
+    "study_ok.yaml": b"duration: 0.5\n",
+    "study_key.yaml": b"duration: 0.5\ncolour: red\n",
+    "study_value.yaml": b"duration: 0.5\nvary:\n  speed_rpm: [1000.0, fast]\n",
+    "study_range.yaml": b"duration: 0.5\nrandom: {count: 2, ranges: {speed_rpm: [9.0, 1.0]}}\n",
+    "study_long.yaml": b"duration: 1.0e+9\n",
 }
 
 
@@ -187,6 +192,22 @@ ROWS = [
     ("mcap_player", ["--ros-args", "-p", "input:=good.mcap", "-p", "nonsense:=1"], "nonsense"),
     ("mcap_player", ["--ros-args", "--params-file", "player_broken.yaml"], "player_broken.yaml"),
     ("mcap_player", ["--ros-args", "-p", "input:=corrupt.mcap"], "corrupt.mcap"),
+    # spindle_dataset: study files and the output directory (nothing runs)
+    ("spindle_dataset", ["study_ok.yaml"], "--out"),
+    ("spindle_dataset", ["nosuch.yaml", "--out", "o"], "nosuch.yaml"),
+    ("spindle_dataset", ["latin1.yaml", "--out", "o"], "latin1.yaml"),
+    ("spindle_dataset", ["broken.yaml", "--out", "o"], "broken.yaml"),
+    ("spindle_dataset", ["scalar.yaml", "--out", "o"], "scalar.yaml"),
+    ("spindle_dataset", ["study_key.yaml", "--out", "o"], "colour"),
+    ("spindle_dataset", ["study_value.yaml", "--out", "o"], "vary.speed_rpm[1]"),
+    ("spindle_dataset", ["study_range.yaml", "--out", "o"], "random.ranges.speed_rpm"),
+    ("spindle_dataset", ["study_long.yaml", "--out", "o"], "duration"),
+    ("spindle_dataset", ["study_ok.yaml", "--out", "a_file"], "--out"),
+    ("spindle_dataset", ["study_ok.yaml", "--out", UNWRITABLE], "--out"),
+    ("spindle_dataset", ["study_ok.yaml", "--out", "o", "--resume"], "--resume"),
+    ("spindle_dataset", ["study_ok.yaml", "--out", "o", "--workers", "0"], "--workers"),
+    ("spindle_dataset", ["study_ok.yaml", "--out", "o", "--scheduler", "here"], "--scheduler"),
+    ("spindle_dataset", ["study_ok.yaml", "--out", "o", "--format", "csv"], "--format"),
 ]
 
 
@@ -208,7 +229,7 @@ def test_bad_input_exits_2_with_one_line(scratch, tool, args, names):
 
 @pytest.mark.parametrize("tool", ["spindle_modes", "bearing_stiffness", "spindle_simulate",
                                   "spindle_bench", "spindle_fft", "spindle_demo",
-                                  "spindle_reproduce"])
+                                  "spindle_reproduce", "spindle_dataset"])
 def test_help_is_plain_text(scratch, tool):
     """--help speaks to users: no reST markup, no references to the project's issues."""
     res = run_tool(scratch, tool, ["--help"])

@@ -24,8 +24,8 @@ from rotor_bearing_sim.config import config_from_yaml, frequencies_from_yaml
 from rotor_bearing_sim.dataset import store
 from rotor_bearing_sim.dataset.build import build
 from rotor_bearing_sim.dataset.cases import case_seed, expand
-from rotor_bearing_sim.model.dynamics import Simulator
 from rotor_bearing_sim.dataset.study import StudyError, parse_study, read_study
+from rotor_bearing_sim.model.dynamics import Simulator
 
 BIN = Path(sys.executable).parent
 DEADLINE_S = 120.0
@@ -142,7 +142,7 @@ def test_case_files_hold_the_simulation_with_units_and_configuration(local_run):
                                                                 "left.fz"]
         assert list(f["bearing_loads"].attrs["units"])[:4] == ["N", "N", "N", "N·m"]
         assert list(f["stiffness"].attrs["units"])[:4] == ["N/m"] * 3 + ["N/rad"]
-        assert f["accelerometers"].compression == "gzip" and f["accelerometers"].chunks
+        assert f["accelerometers"].compression == "lzf" and f["accelerometers"].chunks
         raw = sum(f[name].size * f[name].dtype.itemsize for name in f)
         assert config_from_yaml(f.attrs["config_yaml"]) == case.config
         assert frequencies_from_yaml(f.attrs["config_yaml"]) == \

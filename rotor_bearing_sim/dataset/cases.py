@@ -71,7 +71,7 @@ def expand(study: Study, where: str = "study") -> list[Case]:
     before any case runs; StudyError names the first case that is not a valid configuration."""
     names = list(study.vary)
     draws = _draws(study)
-    cases = []
+    cases: list[Case] = []
     for point in itertools.product(*study.vary.values()):
         for draw in draws:
             index = len(cases)

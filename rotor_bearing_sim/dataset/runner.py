@@ -14,7 +14,7 @@ from typing import Any, Callable
 import numpy as np
 
 from .. import interface
-from ..config import DOF_NAMES, LOAD_NAMES, SpindleConfig, to_yaml
+from ..config import DOF_NAMES, LOAD_NAMES, to_yaml
 from ..model import EquilibriumError
 from ..model.dynamics import DivergenceError, Samples, Simulator
 from ..monitoring import FAULTS, FaultFrequencies, analyse
@@ -44,11 +44,17 @@ def _stiffness_columns(sim: Simulator) -> list[str]:
     return interface.STIFFNESS_COLUMNS.split(",")[1:]
 
 
+def _rows(values: np.ndarray | None) -> np.ndarray:
+    """An optional array of a batch that the run asked for, as rows × columns."""
+    assert values is not None
+    return values.reshape(len(values), -1)
+
+
 SIGNALS: dict[str, Signal] = {
     "accelerometers": Signal(interface.ACCELEROMETERS,
                              lambda sim: interface.accelerometer_columns(
                                  sim.accelerometer_names).split(",")[1:],
-                             lambda s: s.accelerometers),
+                             lambda s: _rows(s.accelerometers)),
     "pose": Signal(interface.POSE, lambda sim: list(DOF_NAMES), lambda s: s.q),
     "acceleration": Signal(interface.ACCELERATION,
                            lambda sim: interface.ACCELERATION_COLUMNS.split(",")[1:],
@@ -56,9 +62,9 @@ SIGNALS: dict[str, Signal] = {
     "bearing_loads": Signal(interface.BEARING_LOADS,
                             lambda sim: [f"{b}.{f}" for b in sim.rotor.bearing_names
                                          for f in LOAD_NAMES],
-                            lambda s: s.bearing_loads.reshape(len(s.t), -1)),
+                            lambda s: _rows(s.bearing_loads)),
     "stiffness": Signal(interface.STIFFNESS_SAMPLES, _stiffness_columns,
-                        lambda s: s.stiffness.reshape(len(s.stiffness), -1), decimated=True),
+                        lambda s: _rows(s.stiffness), decimated=True),
 }
 
 
@@ -94,7 +100,7 @@ def _simulate(sim: Simulator, n: int, signals: tuple[str, ...], every: int
         s = sim.run(min(batch, n - done), every)
         k = len(s.t)
         t[done:done + k] = s.t
-        acc[done:done + k] = s.accelerometers
+        acc[done:done + k] = _rows(s.accelerometers)
         for name in signals:
             parts[name].append(SIGNALS[name].values(s))
         if every:

@@ -8,7 +8,7 @@ import os
 import signal
 import threading
 import time
-from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
+from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
 from concurrent.futures.process import BrokenProcessPool
 from multiprocessing import get_context
 from typing import Any, Generator, Sequence
@@ -43,7 +43,7 @@ def local_pool(tasks: Sequence[Task], workers: int) -> Generator[dict[str, Any],
     pool = ProcessPoolExecutor(workers, mp_context=get_context("spawn"),
                                initializer=_start_worker, initargs=(os.getpid(),))
     pending = iter(tasks)
-    running = set()
+    running: set[Future[dict[str, Any]]] = set()
     try:
         while True:
             while len(running) < 2 * workers:

@@ -1,0 +1,96 @@
+"""Throughput of ``spindle_dataset``: the same study on 1 and on 2 local workers, side by side
+in one run (cases per minute and their ratio; target ≥ 1.7× on a 2-core machine), the per-case
+overhead of a 10 s case (everything but the integration and the monitor's analysis: the
+simulator's set-up with the warm compiled-kernel cache, writing the file and record; target
+≤ 5 % of the case's wall time) and the stored size against the raw array bytes (≤ 1.2×).
+
+    python benchmarks/dataset_throughput.py [--cases 8] [--duration 2] [--long 10]
+
+Prints the figures; runs in temporary directories it removes.
+"""
+from __future__ import annotations
+
+import argparse
+import os
+import statistics
+import tempfile
+import time
+
+from rotor_bearing_sim.dataset import store
+from rotor_bearing_sim.dataset.build import build
+from rotor_bearing_sim.dataset.cases import expand
+from rotor_bearing_sim.dataset.study import parse_study
+
+SIGNALS = ["accelerometers"]  # the default
+
+
+def study(cases: int, duration: float):
+    doc = {"duration": duration, "signals": SIGNALS,
+           "fixed": {"bearings.left.faults.outer_race.width": 1.0e-3,
+                     "bearings.left.faults.cage_slip": 0.01},
+           "vary": {"bearings.left.faults.outer_race.depth": [0.0, 2.0e-5]},
+           "random": {"count": max(1, cases // 2), "seed": 1,
+                      "ranges": {"speed_rpm": [1000.0, 6000.0]}}}
+    s = parse_study(doc, "benchmark study")
+    return s, expand(s)
+
+
+def run(s, cases, workers: int) -> tuple[float, list[dict]]:
+    """Wall time (s) of the whole run and its records."""
+    with tempfile.TemporaryDirectory(prefix="dataset_bench_") as out:
+        start = time.perf_counter()
+        build(s, cases, os.path.join(out, "d"), workers=workers,
+              progress=lambda total, before: _Quiet())
+        wall = time.perf_counter() - start
+        records = list(store.read_records(os.path.join(out, "d")).values())
+    return wall, records
+
+
+class _Quiet:
+    def update(self, done: int) -> None:
+        pass
+
+    def close(self) -> None:
+        pass
+
+
+def main() -> None:
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p.add_argument("--cases", type=int, default=8)
+    p.add_argument("--duration", type=float, default=2.0, help="s per case")
+    p.add_argument("--long", type=float, default=10.0, help="s of the overhead case")
+    args = p.parse_args()
+    s, cases = study(args.cases, args.duration)
+    print(f"{len(cases)} cases of {args.duration:g} s ({', '.join(SIGNALS)}), "
+          f"{os.cpu_count()} CPUs; wall time includes starting the workers")
+    rates = {}
+    for workers in (1, 2):
+        wall, records = run(s, cases, workers)
+        rates[workers] = 60.0 * len(records) / wall
+        raw = sum(r["raw_bytes"] for r in records)
+        stored = sum(r["bytes"] for r in records)
+        print(f"  {workers} worker{'s' if workers > 1 else ' '}: {wall:6.1f} s, "
+              f"{rates[workers]:6.1f} cases/min; stored {stored / 1e6:.1f} MB = "
+              f"{stored / raw:.3f} × the raw {raw / 1e6:.1f} MB")
+    print(f"  speed-up 2 vs 1 worker: {rates[2] / rates[1]:.2f}× (target ≥ 1.7×)")
+
+    long_study, long_cases = study(3, args.long)
+    _, records = run(long_study, long_cases, 1)
+    records.sort(key=lambda r: r["index"])
+    print(f"per-case overhead of a {args.long:g} s case on one worker (the first case of a "
+          "worker also loads the compiled kernels):")
+    shares = []
+    for r in records:
+        overhead = r["wall_time_s"] - r["simulate_s"] - r["analyse_s"]
+        share = 100.0 * overhead / r["wall_time_s"]
+        shares.append(share)
+        print(f"  {r['id']}: wall {r['wall_time_s']:.2f} s = integration "
+              f"{r['simulate_s']:.2f} + analysis {r['analyse_s']:.2f} + set-up "
+              f"{r['setup_s']:.2f} + writing {r['write_s']:.2f} (+ rest "
+              f"{overhead - r['setup_s'] - r['write_s']:.2f}): overhead {share:.1f} %")
+    print(f"  overhead of the warm cases: {statistics.median(shares[1:]):.1f} % "
+          "(target ≤ 5 %)")
+
+
+if __name__ == "__main__":
+    main()
