@@ -114,8 +114,9 @@ def test_local_pool_and_dask_cluster_give_identical_arrays(local_run, tmp_path):
     a, b = arrays(local_run), arrays(out)
     assert len(a) == 8 and a.keys() == b.keys()
     for case in a:
-        assert a[case].keys() == b[case].keys() == {"t", "accelerometers", "bearing_loads",
-                                                    "stiffness", "stiffness_t"}
+        assert a[case].keys() == b[case].keys() == {
+            "t", "accelerometers", "bearing_loads", "stiffness", "stiffness_t",
+            "accelerometers_column", "bearing_loads_column", "stiffness_column"}
         for name in a[case]:
             assert np.array_equal(a[case][name], b[case][name]), (case, name)
 
@@ -143,7 +144,9 @@ def test_case_files_hold_the_simulation_with_units_and_configuration(local_run):
         assert list(f["bearing_loads"].attrs["units"])[:4] == ["N", "N", "N", "N·m"]
         assert list(f["stiffness"].attrs["units"])[:4] == ["N/m"] * 3 + ["N/rad"]
         assert f["accelerometers"].compression == "lzf" and f["accelerometers"].chunks
-        raw = sum(f[name].size * f[name].dtype.itemsize for name in f)
+        assert list(f["accelerometers_column"].asstr()[...]) == list(sim.accelerometer_names)
+        raw = sum(f[name].size * 8 for name in ("t", "stiffness_t", "accelerometers",
+                                                "bearing_loads", "stiffness"))
         assert config_from_yaml(f.attrs["config_yaml"]) == case.config
         assert frequencies_from_yaml(f.attrs["config_yaml"]) == \
             sim.rotor.operating_frequencies(case.config.speed_rpm)

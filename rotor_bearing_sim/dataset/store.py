@@ -10,7 +10,9 @@ a case with a record is done). ``manifest.parquet`` is rebuilt from the records.
 An HDF5 case file holds ``t`` (N, s) and one dataset per signal (N × columns; ``stiffness``
 with its own times ``stiffness_t``) in chunks of CHUNK_ROWS rows, compressed by HDF5's shuffle
 filter and h5py's LZF (lossless; about three times as fast as gzip on these signals and as
-small within 7 %; any h5py reads it). Each dataset has the attributes ``columns`` and
+small within 7 %; any h5py reads it). Their axes are labelled by HDF5 dimension scales: ``t``
+(or ``stiffness_t``) and ``<signal>_column`` (the column names), which xarray's h5netcdf engine
+shows as coordinates. Each dataset has the attributes ``columns`` and
 ``units``, the file ``case_id`` and ``config_yaml`` (the case's whole configuration as a ROS 2
 parameters file, with the bearings' characteristic frequencies).
 """
@@ -124,20 +126,28 @@ def write_hdf5(path: Path, case_id: str, config_yaml: str, t: np.ndarray,
         with h5py.File(tmp, "w") as f:
             f.attrs["case_id"] = case_id
             f.attrs["config_yaml"] = config_yaml
-            _dataset(f, "t", t, ["t"], ["s"])
+            _dataset(f, "t", t, ["t"], ["s"]).make_scale("t")
             for name, (times, values, columns, units) in signals.items():
+                time_scale = f["t"]
                 if times is not None:
-                    _dataset(f, f"{name}_t", times, ["t"], ["s"])
-                _dataset(f, name, values, columns, units)
+                    time_scale = _dataset(f, f"{name}_t", times, ["t"], ["s"])
+                    time_scale.make_scale(f"{name}_t")
+                column_scale = f.create_dataset(f"{name}_column", data=list(columns),
+                                                dtype=h5py.string_dtype())
+                column_scale.make_scale(f"{name}_column")
+                d = _dataset(f, name, values, columns, units)
+                d.dims[0].attach_scale(time_scale)
+                d.dims[1].attach_scale(column_scale)
         os.replace(tmp, path)
     finally:
         tmp.unlink(missing_ok=True)
 
 
 def _dataset(f: Any, name: str, values: np.ndarray, columns: Sequence[str],
-             units: Sequence[str]) -> None:
+             units: Sequence[str]) -> Any:
     rows = max(1, min(len(values), CHUNK_ROWS))
     chunks = (rows,) + values.shape[1:]
     d = f.create_dataset(name, data=values, chunks=chunks, compression="lzf", shuffle=True)
     d.attrs["columns"] = list(columns)
     d.attrs["units"] = list(units)
+    return d
