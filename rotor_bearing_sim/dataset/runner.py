@@ -14,7 +14,7 @@ from typing import Any, Callable
 import numpy as np
 
 from .. import interface
-from ..config import DOF_NAMES, LOAD_NAMES, to_yaml
+from ..config import to_yaml
 from ..model import EquilibriumError
 from ..model.dynamics import DivergenceError, Samples, Simulator
 from ..monitoring import FAULTS, FaultFrequencies, analyse
@@ -31,8 +31,8 @@ INDICATORS = ("rms", "peak", "crest", "kurtosis", "band_rms", "band_kurtosis", "
 
 @dataclass(frozen=True)
 class Signal:
-    """A recordable signal: its twin topic, its columns (besides ``t``) and units for a
-    simulator, and its values (N × columns) of a batch."""
+    """A recordable signal: its twin topic, its columns (besides ``t``) for a simulator, and
+    its values (N × columns) in a batch of samples."""
 
     topic: str
     columns: Callable[[Simulator], list[str]]
@@ -40,8 +40,9 @@ class Signal:
     decimated: bool = False  # at the rows of the matrices (stiffness_decimation)
 
 
-def _stiffness_columns(sim: Simulator) -> list[str]:
-    return interface.STIFFNESS_COLUMNS.split(",")[1:]
+def _columns(label: str) -> list[str]:
+    """The columns of a sample-array topic's label, without ``t``."""
+    return label.split(",")[1:]
 
 
 def _rows(values: np.ndarray | None) -> np.ndarray:
@@ -52,18 +53,20 @@ def _rows(values: np.ndarray | None) -> np.ndarray:
 
 SIGNALS: dict[str, Signal] = {
     "accelerometers": Signal(interface.ACCELEROMETERS,
-                             lambda sim: interface.accelerometer_columns(
-                                 sim.accelerometer_names).split(",")[1:],
+                             lambda sim: _columns(interface.accelerometer_columns(
+                                 sim.accelerometer_names)),
                              lambda s: _rows(s.accelerometers)),
-    "pose": Signal(interface.POSE, lambda sim: list(DOF_NAMES), lambda s: s.q),
+    "pose": Signal(interface.POSE, lambda sim: _columns(interface.POSE_COLUMNS),
+                   lambda s: s.q),
     "acceleration": Signal(interface.ACCELERATION,
-                           lambda sim: interface.ACCELERATION_COLUMNS.split(",")[1:],
+                           lambda sim: _columns(interface.ACCELERATION_COLUMNS),
                            lambda s: s.qdd),
     "bearing_loads": Signal(interface.BEARING_LOADS,
-                            lambda sim: [f"{b}.{f}" for b in sim.rotor.bearing_names
-                                         for f in LOAD_NAMES],
+                            lambda sim: _columns(interface.bearing_load_columns(
+                                sim.rotor.bearing_names)),
                             lambda s: _rows(s.bearing_loads)),
-    "stiffness": Signal(interface.STIFFNESS_SAMPLES, _stiffness_columns,
+    "stiffness": Signal(interface.STIFFNESS_SAMPLES,
+                        lambda sim: _columns(interface.STIFFNESS_COLUMNS),
                         lambda s: _rows(s.stiffness), decimated=True),
 }
 
@@ -93,20 +96,22 @@ def _simulate(sim: Simulator, n: int, signals: tuple[str, ...], every: int
     ``matrix_t``), the matrix times and the accelerometers (N × n_s)."""
     batch = max(1, int(round(BATCH_S * sim.sample_rate)))
     t, acc = np.empty(n), np.empty((n, len(sim.accelerometers)))
-    parts: dict[str, list[np.ndarray]] = {s: [] for s in signals}
+    parts: dict[str, list[np.ndarray]] = {s: [] for s in signals if s != "accelerometers"}
     matrix_t = []
     done = 0
     while done < n:
         s = sim.run(min(batch, n - done), every)
         k = len(s.t)
         t[done:done + k] = s.t
-        acc[done:done + k] = _rows(s.accelerometers)
-        for name in signals:
+        acc[done:done + k] = SIGNALS["accelerometers"].values(s)
+        for name in parts:
             parts[name].append(SIGNALS[name].values(s))
         if every:
             matrix_t.append(s.t[s.matrix_rows])
         done += k
     values = {name: np.concatenate(p) for name, p in parts.items()}
+    if "accelerometers" in signals:
+        values["accelerometers"] = acc
     return t, values, np.concatenate(matrix_t) if every else np.empty(0), acc
 
 
@@ -186,8 +191,8 @@ def compute(task: Task) -> dict[str, Any]:
                    column_units(name, columns[name])) for name in task.signals})
     timings["write_s"] = time.perf_counter() - mark
     record.update(file=os.path.relpath(path, task.out), samples=len(t),
-                  bytes=path.stat().st_size, raw_bytes=sum(v.nbytes for v in values.values())
-                  + t.nbytes + matrix_t.nbytes * any(SIGNALS[s].decimated for s in task.signals),
+                  bytes=path.stat().st_size,
+                  raw_bytes=t.nbytes + matrix_t.nbytes + sum(v.nbytes for v in values.values()),
                   wall_time_s=time.perf_counter() - start, **timings)
     store.write_record(task.out, record)
     return record
