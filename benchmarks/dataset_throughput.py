@@ -35,20 +35,27 @@ def study(cases: int, duration: float):
     return s, expand(s)
 
 
-def run(s, cases, workers: int) -> tuple[float, list[dict]]:
-    """Wall time (s) of the whole run and its records."""
+def run(s, cases, workers: int) -> tuple[float, list[float], list[dict]]:
+    """Wall time (s) of the whole run, the times (s from its start) at which the cases
+    finished, and their records."""
     with tempfile.TemporaryDirectory(prefix="dataset_bench_") as out:
-        start = time.perf_counter()
+        clock = _Clock()
         build(s, cases, os.path.join(out, "d"), workers=workers,
-              progress=lambda total, before: _Quiet())
-        wall = time.perf_counter() - start
+              progress=lambda total, before: clock)
+        wall = time.perf_counter() - clock.start
         records = list(store.read_records(os.path.join(out, "d")).values())
-    return wall, records
+    return wall, clock.times, records
 
 
-class _Quiet:
+class _Clock:
+    """Stands in for the progress bar: notes when each case finished."""
+
+    def __init__(self):
+        self.start = time.perf_counter()
+        self.times: list[float] = []
+
     def update(self, done: int) -> None:
-        pass
+        self.times.append(time.perf_counter() - self.start)
 
     def close(self) -> None:
         pass
@@ -56,26 +63,30 @@ class _Quiet:
 
 def main() -> None:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    p.add_argument("--cases", type=int, default=8)
+    p.add_argument("--cases", type=int, default=12)
     p.add_argument("--duration", type=float, default=2.0, help="s per case")
     p.add_argument("--long", type=float, default=10.0, help="s of the overhead case")
     args = p.parse_args()
     s, cases = study(args.cases, args.duration)
     print(f"{len(cases)} cases of {args.duration:g} s ({', '.join(SIGNALS)}), "
           f"{os.cpu_count()} CPUs; wall time includes starting the workers")
-    rates = {}
+    rates, steady = {}, {}
     for workers in (1, 2):
-        wall, records = run(s, cases, workers)
+        wall, times, records = run(s, cases, workers)
         rates[workers] = 60.0 * len(records) / wall
+        # once every worker has finished its first case (started, loaded the kernels)
+        steady[workers] = 60.0 * (len(times) - workers) / (times[-1] - times[workers - 1])
         raw = sum(r["raw_bytes"] for r in records)
         stored = sum(r["bytes"] for r in records)
         print(f"  {workers} worker{'s' if workers > 1 else ' '}: {wall:6.1f} s, "
-              f"{rates[workers]:6.1f} cases/min; stored {stored / 1e6:.1f} MB = "
-              f"{stored / raw:.3f} × the raw {raw / 1e6:.1f} MB")
-    print(f"  speed-up 2 vs 1 worker: {rates[2] / rates[1]:.2f}× (target ≥ 1.7×)")
+              f"{rates[workers]:6.1f} cases/min ({steady[workers]:6.1f} after each worker's "
+              f"first case); stored {stored / 1e6:.1f} MB = {stored / raw:.3f} × the raw "
+              f"{raw / 1e6:.1f} MB")
+    print(f"  speed-up 2 vs 1 worker: {rates[2] / rates[1]:.2f}× overall, "
+          f"{steady[2] / steady[1]:.2f}× after the first cases (target ≥ 1.7×)")
 
-    long_study, long_cases = study(3, args.long)
-    _, records = run(long_study, long_cases, 1)
+    long_study, long_cases = study(4, args.long)
+    _, _, records = run(long_study, long_cases, 1)
     records.sort(key=lambda r: r["index"])
     print(f"per-case overhead of a {args.long:g} s case on one worker (the first case of a "
           "worker also loads the compiled kernels):")
