@@ -93,8 +93,8 @@ def build(study: Study, cases: Sequence[Case], out: str, fmt: str = "hdf5", work
     bar = (progress or (lambda total, before: Progress(prog, total, before)))(len(cases),
                                                                              len(records))
     start = time.perf_counter()
-    results: Generator[dict[str, Any], None, None] = (dask_cluster(todo, scheduler) if scheduler
-                                         else local_pool(todo, workers))
+    results: Generator[dict[str, Any], None, None] = (
+        dask_cluster(todo, scheduler) if scheduler else local_pool(todo, workers))
     try:
         if todo:
             for record in results:

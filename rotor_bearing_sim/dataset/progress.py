@@ -49,7 +49,8 @@ class Progress:
             return
         self.last = now
         self.shown = True
-        self.stream.write(("\r" + self.line(done)) if self.tty else self.line(done) + "\n")
+        # on a terminal: back to the line's start, the line, the rest of the old one cleared
+        self.stream.write(f"\r{self.line(done)}\x1b[K" if self.tty else self.line(done) + "\n")
         self.stream.flush()
 
     def close(self) -> None:

@@ -38,8 +38,8 @@ def _start_worker(parent: int) -> None:
 
 
 def local_pool(tasks: Sequence[Task], workers: int) -> Generator[dict[str, Any], None, None]:
-    """Run ``tasks`` on ``workers`` local processes (started afresh: spawn), at most
-    ``workers`` submitted at a time."""
+    """Run ``tasks`` on ``workers`` local processes (started afresh: spawn), with at most two
+    cases per worker queued (the next one is there when a worker finishes)."""
     pool = ProcessPoolExecutor(workers, mp_context=get_context("spawn"),
                                initializer=_start_worker, initargs=(os.getpid(),))
     pending = iter(tasks)
@@ -52,6 +52,7 @@ def local_pool(tasks: Sequence[Task], workers: int) -> Generator[dict[str, Any],
                     break
                 running.add(pool.submit(compute, task))
             if not running:
+                pool.shutdown()
                 return
             done, running = wait(running, return_when=FIRST_COMPLETED)
             for future in done:
@@ -60,10 +61,10 @@ def local_pool(tasks: Sequence[Task], workers: int) -> Generator[dict[str, Any],
                 except BrokenProcessPool:
                     raise SchedulerError("a worker process died (killed?); the finished cases "
                                          "are kept: run again with --resume") from None
-    finally:
-        processes = list(getattr(pool, "_processes", {}).values())
+    finally:  # left early (an interrupt, an error): the cases still running are abandoned
+        processes = list((getattr(pool, "_processes", None) or {}).values())
         pool.shutdown(wait=False, cancel_futures=True)
-        for p in processes:  # a case still running is abandoned
+        for p in processes:
             p.terminate()
         for p in processes:
             p.join()
