@@ -1,7 +1,7 @@
-# An example study for spindle_dataset: an outer-race spall of three sizes and no spall, at two
-# speeds, each with three random preloads and cutting-free static loads: 4 × 2 × 3 = 24 cases of
-# 2 s. Parameter names are the configuration schema's dotted names (see the README's parameter
-# tables); `spindle_dataset example_study.yaml --out DIR` finds this file by name.
+# An example study for spindle_dataset: no spall and an outer-race spall of three depths on the
+# left bearing, at two speeds, each with three random preloads of the two bearings: 4 × 2 × 3 =
+# 24 cases of 2 s. Parameter names are the configuration schema's dotted names (see the
+# README's parameter tables); `spindle_dataset example_study --out DIR` finds this file by name.
 base: grinding_spindle          # a parameters file (relative to this file) or a shipped name
 duration: 2.0                   # s recorded per case
 settle: 0.2                     # s simulated first and discarded (start-up transient)
