@@ -244,27 +244,26 @@ def unflatten(flat: Mapping[str, Any]) -> dict[str, Any]:
     return tree
 
 
-def load_params_document(path: str | os.PathLike) -> Any:
-    """The parsed YAML of a parameters file (None if empty or only comments); ConfigError (one
-    line) if it cannot be read, is not UTF-8 or is not valid YAML."""
+def load_params_document(path: str | os.PathLike, what: str = "parameters file") -> Any:
+    """The parsed YAML of a parameters file (or of another YAML input, named ``what`` in the
+    messages; None if empty or only comments); ConfigError (one line) if it cannot be read, is
+    not UTF-8 or is not valid YAML."""
     try:
         with open(path, "rb") as f:
             raw = f.read()
     except OSError as e:
-        raise ConfigError(f"cannot read parameters file '{path}': {e.strerror}") from None
+        raise ConfigError(f"cannot read {what} '{path}': {e.strerror}") from None
     try:
         text = raw.decode("utf-8")
     except UnicodeDecodeError as e:
-        raise ConfigError(f"parameters file '{path}' is not UTF-8 text (byte {e.start}: "
+        raise ConfigError(f"{what} '{path}' is not UTF-8 text (byte {e.start}: "
                           f"{raw[e.start:e.start + 1]!r})") from None
     if "\0" in text:
-        raise ConfigError(f"parameters file '{path}' is not text (NUL byte at "
-                          f"{text.index(chr(0))})")
+        raise ConfigError(f"{what} '{path}' is not text (NUL byte at {text.index(chr(0))})")
     try:
         return load_yaml(text)
     except yaml.YAMLError as e:
-        raise ConfigError(f"parameters file '{path}' is not valid YAML: {yaml_reason(e)}") \
-            from None
+        raise ConfigError(f"{what} '{path}' is not valid YAML: {yaml_reason(e)}") from None
 
 
 def yaml_reason(e: yaml.YAMLError) -> str:

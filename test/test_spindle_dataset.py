@@ -24,7 +24,7 @@ from rotor_bearing_sim.config import config_from_yaml, frequencies_from_yaml
 from rotor_bearing_sim.dataset import store
 from rotor_bearing_sim.dataset.build import build
 from rotor_bearing_sim.dataset.cases import case_seed, expand
-from rotor_bearing_sim.dataset.study import StudyError, parse_study, read_study
+from rotor_bearing_sim.dataset.study import StudyError, parse_study, read_study, study_file
 from rotor_bearing_sim.model.dynamics import Simulator
 
 BIN = Path(sys.executable).parent
@@ -101,6 +101,16 @@ def test_cases_are_the_grid_times_the_draws_seeded_by_the_study(tmp_path):
     assert [c.config.faults.seed for c in reseeded] != seeds
     fixed_seed = expand(parse_study({**STUDY, "fixed": {"faults.seed": 9}}, "study"))
     assert {c.config.faults.seed for c in fixed_seed} == {9}
+
+
+def test_the_shipped_example_study_is_found_by_name():
+    path = study_file("example_study")
+    assert Path(path) == Path(__file__).resolve().parent.parent / "config" / "studies" / \
+        "example_study.yaml"
+    assert study_file("example_study.yaml") == path
+    assert len(expand(read_study(path))) == 4 * 2 * 3
+    with pytest.raises(StudyError, match="nor a shipped study .*example_study"):
+        study_file("no_such_study")
 
 
 def test_local_pool_and_dask_cluster_give_identical_arrays(local_run, tmp_path):

@@ -22,8 +22,6 @@ import os
 from dataclasses import asdict, dataclass, field
 from typing import Any, Mapping
 
-import yaml
-
 from ..config import (
     ConfigError,
     global_spec,
@@ -32,7 +30,7 @@ from ..config import (
     shipped_config_dirs,
     validate_parameter,
 )
-from ..schema import load_yaml, yaml_reason
+from ..schema import load_params_document
 
 #: the signals a case can record (each a sample array of the twin's topic contract)
 SIGNALS = ("accelerometers", "pose", "acceleration", "bearing_loads", "stiffness")
@@ -228,20 +226,9 @@ def read_study(path: str | os.PathLike) -> Study:
     field is bad."""
     where = f"study file '{path}'"
     try:
-        with open(path, "rb") as f:
-            raw = f.read()
-    except OSError as e:
-        raise StudyError(f"cannot read {where}: {e.strerror}") from None
-    try:
-        text = raw.decode("utf-8")
-    except UnicodeDecodeError as e:
-        raise StudyError(f"{where} is not UTF-8 text (byte {e.start})") from None
-    if "\0" in text:
-        raise StudyError(f"{where} is not text (NUL byte at {text.index(chr(0))})")
-    try:
-        doc = load_yaml(text)
-    except yaml.YAMLError as e:
-        raise StudyError(f"{where} is not valid YAML: {yaml_reason(e)}") from None
+        doc = load_params_document(path, "study file")
+    except ConfigError as e:
+        raise StudyError(str(e)) from None
     return parse_study(doc, where, os.path.dirname(os.path.abspath(path)))
 
 
