@@ -6,12 +6,14 @@ simulator's set-up with the warm compiled-kernel cache, writing the file and rec
 
     python benchmarks/dataset_throughput.py [--cases 8] [--duration 2] [--long 10]
 
-Prints the figures; runs in temporary directories it removes.
+Prints the figures, with the CPU time the workers got (on a shared machine, fewer CPUs than
+workers bound the speed-up); runs in temporary directories it removes.
 """
 from __future__ import annotations
 
 import argparse
 import os
+import resource
 import statistics
 import tempfile
 import time
@@ -35,16 +37,23 @@ def study(cases: int, duration: float):
     return s, expand(s)
 
 
-def run(s, cases, workers: int) -> tuple[float, list[float], list[dict]]:
-    """Wall time (s) of the whole run, the times (s from its start) at which the cases
-    finished, and their records."""
+def _children_cpu_s() -> float:
+    r = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return r.ru_utime + r.ru_stime
+
+
+def run(s, cases, workers: int) -> tuple[float, float, list[float], list[dict]]:
+    """Wall time (s) of the whole run, the CPU time its workers got (s), the times (s from
+    its start) at which the cases finished, and their records."""
     with tempfile.TemporaryDirectory(prefix="dataset_bench_") as out:
+        cpu = _children_cpu_s()
         clock = _Clock()
         build(s, cases, os.path.join(out, "d"), workers=workers,
               progress=lambda total, before: clock)
         wall = time.perf_counter() - clock.start
+        cpu = _children_cpu_s() - cpu  # the workers have ended: their time is counted
         records = list(store.read_records(os.path.join(out, "d")).values())
-    return wall, clock.times, records
+    return wall, cpu, clock.times, records
 
 
 class _Clock:
@@ -72,7 +81,7 @@ def main() -> None:
           f"{os.cpu_count()} CPUs; wall time includes starting the workers")
     rates, steady = {}, {}
     for workers in (1, 2):
-        wall, times, records = run(s, cases, workers)
+        wall, cpu, times, records = run(s, cases, workers)
         rates[workers] = 60.0 * len(records) / wall
         # once every worker has finished its first case (started, loaded the kernels)
         steady[workers] = 60.0 * (len(times) - workers) / (times[-1] - times[workers - 1])
@@ -80,13 +89,13 @@ def main() -> None:
         stored = sum(r["bytes"] for r in records)
         print(f"  {workers} worker{'s' if workers > 1 else ' '}: {wall:6.1f} s, "
               f"{rates[workers]:6.1f} cases/min ({steady[workers]:6.1f} after each worker's "
-              f"first case); stored {stored / 1e6:.1f} MB = {stored / raw:.3f} × the raw "
-              f"{raw / 1e6:.1f} MB")
+              f"first case); the workers got {cpu / wall:.2f} CPUs on average; stored "
+              f"{stored / 1e6:.1f} MB = {stored / raw:.3f} × the raw {raw / 1e6:.1f} MB")
     print(f"  speed-up 2 vs 1 worker: {rates[2] / rates[1]:.2f}× overall, "
           f"{steady[2] / steady[1]:.2f}× after the first cases (target ≥ 1.7×)")
 
     long_study, long_cases = study(4, args.long)
-    _, _, records = run(long_study, long_cases, 1)
+    _, _, _, records = run(long_study, long_cases, 1)
     records.sort(key=lambda r: r["index"])
     print(f"per-case overhead of a {args.long:g} s case on one worker (the first case of a "
           "worker also loads the compiled kernels):")
