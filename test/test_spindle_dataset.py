@@ -1,8 +1,8 @@
 """``spindle_dataset`` and :mod:`rotor_bearing_sim.dataset`: a study's cases (grid × seeded
 draws, labels from the faults), identical arrays on the local pool and on a Dask cluster, the
-manifest read back with pyarrow, resume after the driver is killed, a SIGINT that keeps the
-finished cases, failures recorded, MCAP cases that the twin's log reader and ``mcap_player``
-take, and bad study files refused before any case runs."""
+manifest read back with pyarrow, resume after the driver or a worker is killed, a SIGINT that
+keeps the finished cases, failures recorded, MCAP cases that the twin's log reader and
+``mcap_player`` take, and bad study files refused before any case runs."""
 import json
 import math
 import os
@@ -229,6 +229,29 @@ def test_resume_after_the_driver_is_killed_computes_only_the_missing(local_run, 
     a, b = arrays(local_run), arrays(out)
     assert a.keys() == b.keys()
     assert all(np.array_equal(a[c]["accelerometers"], b[c]["accelerometers"]) for c in a)
+
+
+def test_a_killed_worker_stops_the_study_and_resume_finishes_it(tmp_path):
+    out = tmp_path / "out"
+    proc = subprocess.Popen([str(BIN / "spindle_dataset"), str(write_study(tmp_path)), "--out",
+                             str(out), "--workers", "1"], stderr=subprocess.PIPE, text=True)
+    try:
+        wait_until(lambda: out.exists() and bool(list((out / store.CASES).glob("*.json"))),
+                   "the first finished case")
+        pool = [p for p in psutil.Process(proc.pid).children()
+                if "resource_tracker" not in " ".join(p.cmdline())]
+        assert len(pool) == 1
+        pool[0].kill()
+        _, err = proc.communicate(timeout=60)
+    finally:
+        proc.kill()
+    assert proc.returncode == 1, err
+    assert err.strip().splitlines()[-1].startswith("spindle_dataset: error: a worker process "
+                                                   "died"), err
+    assert "Traceback" not in err
+    assert spindle_dataset.main([str(tmp_path / "study.yaml"), "--out", str(out), "--resume",
+                                 "--workers", "2"]) == 0
+    assert pq.read_table(out / store.MANIFEST).num_rows == 8
 
 
 def test_resume_reports_what_was_done_before(local_run, capsys):
