@@ -20,7 +20,13 @@ PARENT_CHECK_S = 1.0
 
 
 class SchedulerError(RuntimeError):
-    """The scheduler cannot run the cases (a worker died, the cluster is unreachable)."""
+    """The scheduler cannot run the cases (a worker died, the cluster is unreachable, a case
+    raised: e.g. its file could not be written)."""
+
+
+def _case_error(task: Task, e: Exception) -> SchedulerError:
+    return SchedulerError(f"{task.case.id}: {type(e).__name__}: {e}; the finished cases are "
+                          "kept: run again with --resume")
 
 
 def _watch_parent(parent: int) -> None:
@@ -43,24 +49,28 @@ def local_pool(tasks: Sequence[Task], workers: int) -> Generator[dict[str, Any],
     pool = ProcessPoolExecutor(workers, mp_context=get_context("spawn"),
                                initializer=_start_worker, initargs=(os.getpid(),))
     pending = iter(tasks)
-    running: set[Future[dict[str, Any]]] = set()
+    running: dict[Future[dict[str, Any]], Task] = {}
     try:
         while True:
             while len(running) < 2 * workers:
                 task = next(pending, None)
                 if task is None:
                     break
-                running.add(pool.submit(compute, task))
+                running[pool.submit(compute, task)] = task
             if not running:
                 pool.shutdown()
                 return
-            done, running = wait(running, return_when=FIRST_COMPLETED)
+            done, _ = wait(running, return_when=FIRST_COMPLETED)
             for future in done:
+                task = running.pop(future)
                 try:
-                    yield future.result()
+                    result = future.result()
                 except BrokenProcessPool:
                     raise SchedulerError("a worker process died (killed?); the finished cases "
                                          "are kept: run again with --resume") from None
+                except Exception as e:  # noqa: BLE001 - reported as one line, the study stops
+                    raise _case_error(task, e) from None
+                yield result
     finally:  # left early (an interrupt, an error): the cases still running are abandoned
         processes = list((getattr(pool, "_processes", None) or {}).values())
         pool.shutdown(wait=False, cancel_futures=True)
@@ -82,13 +92,17 @@ def dask_cluster(tasks: Sequence[Task], address: str) -> Generator[dict[str, Any
     futures = []
     try:
         futures = client.map(compute, list(tasks), pure=False)
+        task_of = dict(zip(futures, tasks))
         for future in as_completed(futures, loop=client.loop):
             try:
-                yield future.result()
+                result = future.result()
             except KilledWorker as e:
                 raise SchedulerError(f"the cluster's workers died running a case ({e}); the "
                                      "finished cases are kept: run again with --resume") \
                     from None
+            except Exception as e:  # noqa: BLE001 - reported as one line, the study stops
+                raise _case_error(task_of[future], e) from None
+            yield result
     finally:
         client.cancel(futures)
         client.close()
