@@ -347,6 +347,10 @@ BAD_STUDIES = [
      "random.ranges.model.contact_model"),
     ({"duration": 0.5, "sample_rate": 0.0}, "sample_rate: parameter 'simulation.sample_rate'"),
     ({"duration": 0.5, "base": "no_such_spindle"}, "base: no shipped configuration"),
+    ({"duration": 0.5, "sample_rate": 1e4, "fixed": {"simulation.sample_rate": 2e4}},
+     "sample_rate: also given as fixed.simulation.sample_rate"),
+    ({"duration": 0.5, "vary": {"speed_rpm": [1.0]}, "random": {
+        "ranges": {"speed_rpm": [1.0, 2.0]}}}, "random.ranges.speed_rpm: also in vary"),
     ({"duration": 0.5, "vary": {"bearings.left.faults.ball.index": [1, 17]}},
      "case 1 (bearings.left.faults.ball.index=17)"),
     ({"duration": 0.5, "fixed": {"stiffness_decimation": 0}, "signals": ["stiffness"]},

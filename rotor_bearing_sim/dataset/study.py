@@ -187,6 +187,8 @@ def parse_study(doc: Any, where: str, folder: str = ".") -> Study:
     fixed = {name: check(f"fixed.{name}", name, v)
              for name, v in _mapping(f"{where}: fixed", doc.get("fixed")).items()}
     if doc.get("sample_rate") is not None:
+        if "simulation.sample_rate" in fixed:
+            raise StudyError(f"{where}: sample_rate: also given as fixed.simulation.sample_rate")
         fixed["simulation.sample_rate"] = check("sample_rate", "simulation.sample_rate",
                                                 doc["sample_rate"])
     vary = {}
