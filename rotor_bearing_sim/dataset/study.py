@@ -24,7 +24,6 @@ from typing import Any, Mapping
 
 from ..config import (
     ConfigError,
-    global_spec,
     read_params_file,
     shipped_config,
     shipped_config_dirs,
@@ -145,12 +144,10 @@ def _random(where: str, value: Any, check: _Checker) -> RandomDraws:
     ranges = {}
     for name, bounds in _mapping(f"{where}: random.ranges", doc.get("ranges")).items():
         key = f"random.ranges.{name}"
-        spec = global_spec(name)
         if not isinstance(bounds, list) or len(bounds) != 2:
             raise StudyError(f"{where}: {key} = {bounds!r}: must be [low, high]")
         low, high = (check(f"{key}[{i}]", name, v) for i, v in enumerate(bounds))
-        if not isinstance(low, (int, float)) or isinstance(low, bool) or (
-                spec is not None and spec.kind not in (int, float)):
+        if not isinstance(low, (int, float)) or isinstance(low, bool):
             raise StudyError(f"{where}: {key}: only a numeric parameter can be drawn")
         if low > high:
             raise StudyError(f"{where}: {key} = {bounds!r}: low must not exceed high")
