@@ -50,6 +50,11 @@ PARAMS_FILES = {
     "fault_waviness.yaml": (b"spindle_sim:\n  ros__parameters:\n    bearings:\n      left:\n"
                             b"        faults:\n          inner_waviness: {orders: [15, 17], "
                             b"amplitudes: [1.0e-6], phases_deg: [0.0, 0.0]}\n"),
+    "study_ok.yaml": b"duration: 0.5\n",
+    "study_key.yaml": b"duration: 0.5\ncolour: red\n",
+    "study_value.yaml": b"duration: 0.5\nvary:\n  speed_rpm: [1000.0, fast]\n",
+    "study_range.yaml": b"duration: 0.5\nrandom: {count: 2, ranges: {speed_rpm: [9.0, 1.0]}}\n",
+    "study_long.yaml": b"duration: 1.0e+9\n",
 }
 #: (file, text of the one error line) for spindle_sim and spindle_simulate
 FAULT_SENSOR_FILES = [
@@ -220,6 +225,22 @@ ROWS = [
      "bearings.left.faults.cage_slip"),
     ("spindle_simulate", ["--duration", "0.01", "-p", "sensors.accelerometers.names:=[]"],
      "sensors.accelerometers.names"),
+    # spindle_dataset: study files and the output directory (nothing runs)
+    ("spindle_dataset", ["study_ok.yaml"], "--out"),
+    ("spindle_dataset", ["nosuch.yaml", "--out", "o"], "nosuch.yaml"),
+    ("spindle_dataset", ["latin1.yaml", "--out", "o"], "latin1.yaml"),
+    ("spindle_dataset", ["broken.yaml", "--out", "o"], "broken.yaml"),
+    ("spindle_dataset", ["scalar.yaml", "--out", "o"], "scalar.yaml"),
+    ("spindle_dataset", ["study_key.yaml", "--out", "o"], "colour"),
+    ("spindle_dataset", ["study_value.yaml", "--out", "o"], "vary.speed_rpm[1]"),
+    ("spindle_dataset", ["study_range.yaml", "--out", "o"], "random.ranges.speed_rpm"),
+    ("spindle_dataset", ["study_long.yaml", "--out", "o"], "duration"),
+    ("spindle_dataset", ["study_ok.yaml", "--out", "a_file"], "--out"),
+    ("spindle_dataset", ["study_ok.yaml", "--out", UNWRITABLE], "--out"),
+    ("spindle_dataset", ["study_ok.yaml", "--out", "o", "--resume"], "--resume"),
+    ("spindle_dataset", ["study_ok.yaml", "--out", "o", "--workers", "0"], "--workers"),
+    ("spindle_dataset", ["study_ok.yaml", "--out", "o", "--scheduler", "here"], "--scheduler"),
+    ("spindle_dataset", ["study_ok.yaml", "--out", "o", "--format", "csv"], "--format"),
 ]
 
 
@@ -241,7 +262,7 @@ def test_bad_input_exits_2_with_one_line(scratch, tool, args, names):
 
 @pytest.mark.parametrize("tool", ["spindle_modes", "bearing_stiffness", "spindle_simulate",
                                   "spindle_bench", "spindle_fft", "spindle_demo",
-                                  "spindle_reproduce"])
+                                  "spindle_reproduce", "spindle_dataset"])
 def test_help_is_plain_text(scratch, tool):
     """--help speaks to users: no reST markup, no references to the project's issues."""
     res = run_tool(scratch, tool, ["--help"])
