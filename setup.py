@@ -10,6 +10,7 @@ EXECUTABLES = {
     "spindle_sim": "rotor_bearing_sim.nodes.entry:spindle_sim",
     "mcap_recorder": "rotor_bearing_sim.nodes.entry:mcap_recorder",
     "mcap_player": "rotor_bearing_sim.nodes.entry:mcap_player",
+    "spindle_monitor": "rotor_bearing_sim.nodes.entry:spindle_monitor",
     "spindle_modes": "rotor_bearing_sim.cli.spindle_modes:main",
     "bearing_stiffness": "rotor_bearing_sim.cli.bearing_stiffness:main",
     "spindle_simulate": "rotor_bearing_sim.cli.spindle_simulate:main",

@@ -113,6 +113,47 @@ def labels(dim) -> tuple[str, ...]:
     return tuple(s.strip() for s in dim.label.split(","))
 
 
+# --- the condition monitor's outputs (spindle_monitor) ----------------------------------------
+#: one row per sensor, dim[0] labelled with the sensor names, dim[1] with
+#: monitoring.monitor.INDICATOR_COLUMNS
+MONITOR_INDICATORS = "monitor/indicators"
+#: squared envelope spectra: rows = frequency bins (dim[0] label SPECTRUM_LABEL), columns
+#: ``frequency_hz,<sensor>…`` (:func:`envelope_spectrum_columns`)
+ENVELOPE_SPECTRUM = "monitor/envelope_spectrum"
+SPECTRUM_LABEL = "frequency"
+MONITOR_TOPICS = (MONITOR_INDICATORS, ENVELOPE_SPECTRUM)
+
+
+def envelope_spectrum_columns(sensors) -> str:
+    """``frequency_hz,<sensor>,…`` of ``ENVELOPE_SPECTRUM`` (Hz, then the unit of the signal
+    to the fourth power)."""
+    return "frequency_hz," + ",".join(sensors)
+
+
+def table_array(row_labels: str, columns: str, block: np.ndarray):
+    """``block`` (rows × columns) with dim[0] labelled ``row_labels`` and dim[1] ``columns``
+    (both comma-joined)."""
+    return _message((row_labels, columns), block)
+
+
+def sample_rows(msg) -> tuple[tuple[str, ...], np.ndarray]:
+    """(column labels, rows × columns) of a sample-array message, or ValueError saying how
+    its layout differs (what :func:`unpack` would misread)."""
+    dims = msg.layout.dim
+    if len(dims) != 2:
+        raise ValueError(f"not a sample array: {len(dims)} dims instead of 2")
+    if dims[0].label != SAMPLE_LABEL:
+        raise ValueError(f"not a sample array: dim[0] label {dims[0].label!r} instead of "
+                         f"{SAMPLE_LABEL!r}")
+    columns = labels(dims[1])
+    if len(columns) != dims[1].size:
+        raise ValueError(f"{len(columns)} column labels for dim[1] size {dims[1].size}")
+    size = len(msg.data) - msg.layout.data_offset
+    if size != dims[0].size * dims[1].size:
+        raise ValueError(f"{size} values for {dims[0].size} rows × {dims[1].size} columns")
+    return columns, unpack(msg)[2]
+
+
 # --- building and parsing --------------------------------------------------------------------
 def _message(dim_labels: tuple[str, str], block: np.ndarray):
     from std_msgs.msg import Float64MultiArray, MultiArrayDimension

@@ -5,7 +5,7 @@ Modules: ``indicators`` (RMS, peak, crest factor, kurtosis), ``kurtogram`` (Anto
 Kurtogram), ``envelope`` (pre-whitening, band-pass, squared envelope spectrum), ``faults``
 (characteristic frequencies, fault bands, levels above the local floor), ``assessment``
 (OK / WARN / ERROR with a reason), ``analysis`` (all of it for one bearing's signal)."""
-from .analysis import Analysis, Settings, analyse
+from .analysis import Analysis, Settings, analyse, highest_band_hz
 from .assessment import Assessment, Thresholds, assess
 from .envelope import EnvelopeSpectrum, band_pass, cepstral_prewhitening, envelope_spectrum
 from .faults import FAULTS, BandLevel, FaultFrequencies, FaultLevel, fault_bands, fault_levels
@@ -15,4 +15,5 @@ from .kurtogram import Kurtogram, fast_kurtogram
 __all__ = ["FAULTS", "Analysis", "Assessment", "BandLevel", "EnvelopeSpectrum",
            "FaultFrequencies", "FaultLevel", "Indicators", "Kurtogram", "Settings",
            "Thresholds", "analyse", "assess", "band_pass", "cepstral_prewhitening",
-           "envelope_spectrum", "fast_kurtogram", "fault_bands", "fault_levels", "indicators"]
+           "envelope_spectrum", "fast_kurtogram", "fault_bands", "fault_levels",
+           "highest_band_hz", "indicators"]

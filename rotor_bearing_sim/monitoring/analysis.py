@@ -8,14 +8,14 @@ from dataclasses import dataclass, field
 
 from numpy.typing import ArrayLike
 
-from ..signals import as_signal
+from ..signals import as_signal, check_rate
 from .assessment import Assessment, Thresholds, assess
 from .envelope import EnvelopeSpectrum, band_pass, cepstral_prewhitening, envelope_spectrum
 from .faults import FaultFrequencies, FaultLevel, fault_bands, fault_levels
 from .indicators import Indicators, indicators
 from .kurtogram import Kurtogram, fast_kurtogram
 
-__all__ = ["Analysis", "Settings", "analyse"]
+__all__ = ["Analysis", "Settings", "analyse", "highest_band_hz"]
 
 
 @dataclass(frozen=True)
@@ -52,17 +52,31 @@ class Analysis:
         return self.spectrum.band
 
 
+def highest_band_hz(freqs: FaultFrequencies, settings: Settings = Settings()) -> float:
+    """The highest fault-band centre :func:`analyse` looks at, Hz (3 BPFI + f_s by default)."""
+    return max(c for families in fault_bands(freqs, settings.harmonics).values()
+               for family in families for c in family)
+
+
 def analyse(x: ArrayLike, fs: float, freqs: FaultFrequencies,
-            settings: Settings = Settings()) -> Analysis:
+            settings: Settings = Settings(), kurtogram: Kurtogram | None = None) -> Analysis:
     """Analyse ``x`` (N ≥ 256, any unit) sampled at ``fs`` Hz from a bearing of characteristic
     frequencies ``freqs``. The kurtogram's band must lie above the highest fault band and be
-    at least as wide (so that the envelope holds every band and the band no line of them)."""
+    at least as wide (so that the envelope holds every band and the band no line of them):
+    ValueError if fs < 4 × that band (no such band below fs/2). ``kurtogram``: demodulate the
+    band of this one (e.g. of an earlier window of the same sensor, at the same fs and
+    frequencies) instead of computing it."""
     a = as_signal(x, minimum=256)
-    top = max(c for families in fault_bands(freqs, settings.harmonics).values()
-              for family in families for c in family)
-    nlevel = max(1, min(settings.nlevel, int(math.log2(a.size) - 7)))
+    check_rate("fs", fs)
+    top = highest_band_hz(freqs, settings)
+    if fs < 4.0 * top:
+        raise ValueError(f"sample rate {fs:g} Hz too low for the fault bands: needs at least "
+                         f"4 × {top:.1f} Hz (the highest band) = {4.0 * top:.0f} Hz")
     white = cepstral_prewhitening(a) if settings.prewhiten else a
-    kurtogram = fast_kurtogram(white, fs, nlevel, min_bandwidth_hz=top, min_frequency_hz=top)
+    if kurtogram is None:
+        nlevel = max(1, min(settings.nlevel, int(math.log2(a.size) - 7)))
+        kurtogram = fast_kurtogram(white, fs, nlevel, min_bandwidth_hz=top,
+                                   min_frequency_hz=top)
     spectrum = envelope_spectrum(white, fs, band=kurtogram.band_hz)
     levels = fault_levels(spectrum.f, spectrum.S, freqs, settings.tolerance, settings.harmonics)
     return Analysis(indicators(a), indicators(band_pass(a, fs, spectrum.band)), kurtogram,

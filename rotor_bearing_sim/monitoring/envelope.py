@@ -14,7 +14,8 @@ from scipy import signal
 from ..signals import as_signal, check_rate
 from .kurtogram import fast_kurtogram
 
-__all__ = ["EnvelopeSpectrum", "band_pass", "envelope_spectrum", "cepstral_prewhitening"]
+__all__ = ["EnvelopeSpectrum", "band_pass", "cepstral_prewhitening", "envelope_spectrum",
+           "power_spectrum"]
 
 _ORDER = 4  # of the Butterworth band-pass, applied forwards and backwards (zero phase)
 
@@ -74,6 +75,17 @@ def envelope_spectrum(x: ArrayLike, fs: float, band: tuple[float, float] | None 
     if band is None:
         band = fast_kurtogram(a, fs, nlevel, min_bandwidth_hz, min_frequency_hz).band_hz
     squared = np.abs(signal.hilbert(band_pass(a, fs, band))) ** 2
-    f, s = signal.periodogram(squared, fs, window="hann", detrend="constant",
-                              scaling="spectrum")
+    f, s = power_spectrum(squared, fs)
     return EnvelopeSpectrum(f, s, (float(band[0]), float(band[1])))
+
+
+def power_spectrum(x: np.ndarray, fs: float) -> tuple[np.ndarray, np.ndarray]:
+    """One-sided power spectrum of ``x`` (N,) sampled at ``fs`` Hz, mean removed, periodic
+    Hann window: frequencies (N//2+1,) Hz and power (unit of x squared; a component
+    B cos 2πft shows B²/2 at f). What ``scipy.signal.periodogram(x, fs, "hann",
+    detrend="constant", scaling="spectrum")`` gives, without its per-call work (it sums the
+    window in Python)."""
+    window = signal.get_window("hann", x.size)
+    s = np.abs(np.fft.rfft((x - x.mean()) * window)) ** 2 / float(np.sum(window)) ** 2
+    s[1:x.size - x.size // 2] *= 2.0  # every bin but 0 Hz and (for even N) fs/2
+    return np.fft.rfftfreq(x.size, 1.0 / fs), s

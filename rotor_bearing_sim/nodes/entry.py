@@ -1,5 +1,5 @@
 """Console-script entry points of the nodes (``spindle_sim``, ``mcap_recorder``,
-``mcap_player``).
+``mcap_player``, ``spindle_monitor``).
 
 SIGINT and SIGTERM request a stop (:mod:`.stop_request`) from the moment this module is imported,
 some 25–50 ms after the interpreter starts, while the node module (numpy, rclpy, the compiled
@@ -28,3 +28,7 @@ def mcap_recorder() -> int:
 
 def mcap_player() -> int:
     return _main("mcap_player")
+
+
+def spindle_monitor() -> int:
+    return _main("spindle_monitor")
