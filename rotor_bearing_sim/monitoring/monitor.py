@@ -384,6 +384,8 @@ def _status(bearing: BearingInput, sensors: list[SensorResult], problems: list[P
         level = a.assessment.status
         texts.insert(0 if level != OK or not problems else len(texts), a.assessment.reason)
         values = {"sensor": worst.name, "t": f"{worst.t:.6f}",
+                  "fault": a.assessment.fault or "",
+                  "frequency_hz": f"{a.assessment.frequency_hz:.2f}",
                   **{f"{k}_db": f"{v.level_db:.2f}" for k, v in a.levels.items()},
                   "band_lo_hz": f"{a.band_hz[0]:.1f}", "band_hi_hz": f"{a.band_hz[1]:.1f}",
                   "kurtosis": f"{a.band_passed.kurtosis:.3f}",
