@@ -91,7 +91,7 @@ def run_tool(scratch: Path, tool: str, args) -> subprocess.CompletedProcess:
         pytest.fail(f"{tool} {' '.join(args)}: still running after {NODE_TIMEOUT_S} s (accepted)")
 
 
-NODES = ("spindle_sim", "mcap_recorder", "mcap_player")
+NODES = ("spindle_sim", "mcap_recorder", "mcap_player", "spindle_monitor")
 SHORT = ["-p", "max_duration:=0.05", "-p", "real_time_factor:=0.0"]  # spindle_sim, if accepted
 UNWRITABLE = "/proc/no_such_dir_here/out"  # cannot be created, even by root
 
@@ -187,6 +187,11 @@ ROWS = [
     ("mcap_player", ["--ros-args", "-p", "input:=good.mcap", "-p", "nonsense:=1"], "nonsense"),
     ("mcap_player", ["--ros-args", "--params-file", "player_broken.yaml"], "player_broken.yaml"),
     ("mcap_player", ["--ros-args", "-p", "input:=corrupt.mcap"], "corrupt.mcap"),
+    ("spindle_monitor", ["--ros-args", "-p", "window_s:=-1.0"], "window_s"),
+    ("spindle_monitor", ["--ros-args", "-p", "warn_db:=30.0"], "error_db"),
+    ("spindle_monitor", ["--ros-args", "-p", "bearings.names:=['de']"], "bearings.de.columns"),
+    ("spindle_monitor", ["--ros-args", "-p", "columns:=['a,b']"], "columns"),
+    ("spindle_monitor", ["--ros-args", "-p", "nonsense:=1"], "nonsense"),
 ]
 
 

@@ -286,3 +286,78 @@ def test_cwru_record_through_the_node(number, tmp_path):
         stop.set()
         nodes.kill_all()
         probe.close()
+
+
+# --- bad input through the node --------------------------------------------------------------
+def test_bad_input_warns_naming_it_and_the_node_recovers(tmp_path):
+    """Noise on four sensors from a test publisher, spoilt on purpose one way after the other:
+    a WARN naming the problem each time (never ERROR, the node stays up, each problem logged
+    once), OK again once good data has filled the window."""
+    from test_spindle_monitor_core import SENSORS, spindle_config
+
+    probe, nodes = Probe(), Nodes()
+    session = Session(probe)
+    config = probe.publisher(String, "bad/spindle_config", LATCHED)
+    samples = probe.publisher(Float64MultiArray, "bad/accelerometers")
+    spoil = {"columns": None, "nan": 0, "layout": 0}
+    stop = threading.Event()
+
+    def feed():
+        rng, n, begin = np.random.default_rng(3), 0, time.monotonic()
+        while not stop.is_set():
+            rows = np.column_stack(((n + np.arange(2560)) / 25600.0,
+                                    rng.normal(size=(2560, len(SENSORS)))))
+            if spoil["nan"]:
+                rows[:50, 1] = np.nan
+                spoil["nan"] -= 1
+            msg = interface.sample_array(",".join(spoil["columns"] or ("t", *SENSORS)), rows)
+            if spoil["layout"]:
+                msg.layout.dim[0].label = "row"
+                spoil["layout"] -= 1
+            samples.publish(msg)
+            n += 2560
+            time.sleep(max(0.0, begin + n / 25600.0 - time.monotonic()))
+    thread = threading.Thread(target=feed, daemon=True)
+    log = tmp_path / "monitor.log"
+    try:
+        monitor = nodes.start("spindle_monitor", *monitor_args(
+            "-p", "topic:=bad/accelerometers", "-p", "config_topic:=bad/spindle_config"),
+            log=log)
+        wait_until(lambda: probe.node.count_subscribers("bad/accelerometers") > 0, "monitor")
+        thread.start()
+        start = time.monotonic()
+        session.wait_for("spindle_monitor", lambda s: s[2] == "WARN" and "no spindle_config"
+                         in s[3], "no spindle_config", start)
+
+        def recovered(what: str) -> None:
+            begin = time.monotonic()
+            for bearing in ("left", "right"):
+                session.wait_for(bearing, is_ok, f"OK after {what}", begin)
+
+        config.publish(String(data=spindle_config()))
+        recovered("the configuration")
+        cases = [("nan", 1, "left", "left_x: 50 samples NaN or infinite"),
+                 ("columns", ("t", "left_q", *SENSORS[1:]), "left",
+                  "column left_x missing from bad/accelerometers"),
+                 ("layout", 1, "right", "message dropped (not a sample array")]
+        for key, value, bearing, text in cases:
+            begin = time.monotonic()
+            spoil[key] = value
+            session.wait_for(bearing, lambda s: s[2] == "WARN" and text in s[3], text, begin)
+            spoil["columns"] = None
+            recovered(key)
+        begin = time.monotonic()
+        config.publish(String(data=spindle_config(speed_rpm=0.0)))
+        session.wait_for("left", lambda s: s[2] == "WARN" and "not turning" in s[3],
+                         "speed 0", begin)
+        config.publish(String(data=spindle_config()))
+        recovered("speed 0")
+        assert monitor.poll() is None
+        assert not [s for s in session.since(start) if s[2] == "ERROR"]
+    finally:
+        stop.set()
+        nodes.kill_all()
+        probe.close()
+    text = log.read_text()
+    assert "Traceback" not in text
+    assert text.count("left_x: 50 samples NaN or infinite") <= 2  # throttled (+ the change)
