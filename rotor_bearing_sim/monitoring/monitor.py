@@ -372,15 +372,12 @@ def _status(bearing: BearingInput, sensors: list[SensorResult], problems: list[P
     decides (ahead: the higher level); input problems make it at least WARN."""
     for r in sensors:
         problems += [p for p in r.problems if p not in problems]
-    analysed = [r for r in sensors if r.analysis is not None]
+    analysed = [(r, r.analysis) for r in sensors if r.analysis is not None]
     texts = [p.text for p in problems]
     values: dict[str, str] = {}
     if analysed:
-        worst = max(analysed, key=lambda r: (
-            _RANK[r.analysis.assessment.status],  # type: ignore[union-attr]
-            r.analysis.assessment.level_db))  # type: ignore[union-attr]
-        a = worst.analysis
-        assert a is not None
+        worst, a = max(analysed, key=lambda ra: (_RANK[ra[1].assessment.status],
+                                                 ra[1].assessment.level_db))
         level = a.assessment.status
         texts.insert(0 if level != OK or not problems else len(texts), a.assessment.reason)
         values = {"sensor": worst.name, "t": f"{worst.t:.6f}",
