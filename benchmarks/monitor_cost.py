@@ -20,7 +20,6 @@ import argparse
 import os
 import subprocess
 import sys
-import threading
 import time
 from pathlib import Path
 
@@ -28,10 +27,8 @@ os.environ.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
 os.environ.setdefault("ROS_DOMAIN_ID", str(100 + os.getpid() % 100))
 
 import numpy as np  # noqa: E402
-import rclpy  # noqa: E402
 from diagnostic_msgs.msg import DiagnosticArray  # noqa: E402
-from rclpy.executors import SingleThreadedExecutor  # noqa: E402
-from rclpy.node import Node  # noqa: E402
+from node_cost import Twin, cpu_seconds  # noqa: E402
 from rclpy.qos import DurabilityPolicy, QoSProfile  # noqa: E402
 from std_msgs.msg import String  # noqa: E402
 
@@ -41,16 +38,9 @@ from rotor_bearing_sim.model import Rotor  # noqa: E402
 from rotor_bearing_sim.monitoring import FaultFrequencies, analyse  # noqa: E402
 
 TARGET_CPU = 10.0  # % of a core
-CLOCK_TICKS = os.sysconf("SC_CLK_TCK")
 RELAY = "monitor_cost/spindle_config"
 LATCHED = QoSProfile(depth=1, durability=DurabilityPolicy.TRANSIENT_LOCAL)
 BIN = Path(sys.executable).parent
-
-
-def cpu_seconds(pid: int) -> float:
-    """User + system CPU time of a process, s (/proc/<pid>/stat fields 14, 15)."""
-    fields = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()
-    return (int(fields[11]) + int(fields[12])) / CLOCK_TICKS
 
 
 def library(repeats: int = 5) -> None:
@@ -66,86 +56,60 @@ def library(repeats: int = 5) -> None:
               f"{1e3 * (time.perf_counter() - begin) / repeats:.1f} ms per sensor")
 
 
-class Relay:
-    """The twin's spindle_config onto RELAY with its characteristic frequencies, and the
-    monitor's statuses as they come."""
+def relay(twin: Twin) -> list[tuple[float, int]]:
+    """On the twin's probe node: spindle_config relayed onto RELAY with its characteristic
+    frequencies; the monitor's statuses as they come (monotonic time, level)."""
+    levels: list[tuple[float, int]] = []
+    pub = twin.node.create_publisher(String, RELAY, LATCHED)
 
-    def __init__(self):
-        self.context = rclpy.Context()
-        rclpy.init(context=self.context)
-        self.node = Node("monitor_cost", context=self.context)
-        self.levels: list[tuple[float, str, int]] = []
-        self._pub = self.node.create_publisher(String, RELAY, LATCHED)
-        self.node.create_subscription(String, interface.CONFIG, self._on_config, LATCHED)
-        self.node.create_subscription(DiagnosticArray, interface.DIAGNOSTICS, self._on_diag,
-                                      50)
-        self.executor = SingleThreadedExecutor(context=self.context)
-        self.executor.add_node(self.node)
-        self._thread = threading.Thread(target=self._spin, daemon=True)
-        self._thread.start()
-
-    def _on_config(self, msg: String) -> None:
+    def on_config(msg: String) -> None:
         text = msg.data
         if not frequencies_from_yaml(text):
             cfg = config_from_yaml(text)
             text = to_yaml(cfg, frequencies=Rotor(cfg).operating_frequencies(cfg.speed_rpm))
-        self._pub.publish(String(data=text))
+        pub.publish(String(data=text))
 
-    def _on_diag(self, msg: DiagnosticArray) -> None:
-        for s in msg.status:
-            if s.name.startswith("spindle_monitor: "):
-                level = s.level if isinstance(s.level, int) else s.level[0]
-                self.levels.append((time.monotonic(), s.name, level))
-
-    def _spin(self) -> None:
-        while self.context.ok():
-            try:
-                self.executor.spin_once(timeout_sec=0.05)
-            except Exception:  # context shut down while waiting
-                return
-
-    def close(self) -> None:
-        self.node.destroy_node()
-        rclpy.try_shutdown(context=self.context)
-        self._thread.join(timeout=5.0)
+    def on_diagnostics(msg: DiagnosticArray) -> None:
+        levels.extend((time.monotonic(), s.level if isinstance(s.level, int) else s.level[0])
+                      for s in msg.status if s.name.startswith("spindle_monitor: "))
+    twin.node.create_subscription(String, interface.CONFIG, on_config, LATCHED)
+    twin.node.create_subscription(DiagnosticArray, interface.DIAGNOSTICS, on_diagnostics, 50)
+    return levels
 
 
 def node(seconds: float, params: list[str]) -> None:
-    relay = Relay()
-    args = [a for p in params for a in ("-p", p)]
-    procs = [subprocess.Popen([str(BIN / "spindle_sim"), "--ros-args"],
-                              stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL),
-             subprocess.Popen([str(BIN / "spindle_monitor"), "--ros-args", "-p",
-                               f"config_topic:={RELAY}", *args],
-                              stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)]
-    twin, monitor = procs
+    twin = Twin("real_time_factor:=1.0")
+    levels = relay(twin)
+    monitor = subprocess.Popen(
+        [str(BIN / "spindle_monitor"), "--ros-args", "-p", f"config_topic:={RELAY}",
+         *(a for p in params for a in ("-p", p))],
+        stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     try:
         deadline = time.monotonic() + 90.0
-        while sum(1 for _, _, level in relay.levels if level != 3) < 4:  # 3: STALE
-            if time.monotonic() > deadline or any(p.poll() is not None for p in procs):
+        while sum(1 for _, level in levels if level != 3) < 4:  # 3: STALE
+            if time.monotonic() > deadline or monitor.poll() is not None:
                 raise SystemExit("the monitor did not start assessing")
             time.sleep(0.1)
         time.sleep(2.0)  # past the first turn of every sensor's kurtogram
         load = os.getloadavg()[0]
-        begin, cpu0, twin0 = time.monotonic(), cpu_seconds(monitor.pid), cpu_seconds(twin.pid)
+        begin = time.monotonic()
+        cpu0, twin0 = cpu_seconds(monitor.pid), cpu_seconds(twin.proc.pid)
         time.sleep(seconds)
         wall = time.monotonic() - begin
         cpu = 100.0 * (cpu_seconds(monitor.pid) - cpu0) / wall
-        twin_cpu = 100.0 * (cpu_seconds(twin.pid) - twin0) / wall
-        updates = sum(1 for t, _, _ in relay.levels if t >= begin) / 2  # two bearings
+        twin_cpu = 100.0 * (cpu_seconds(twin.proc.pid) - twin0) / wall
+        updates = sum(1 for t, _ in levels if t >= begin) / 2  # two bearings
         print(f"spindle_monitor, 4 sensors at 25.6 kHz, twin at factor 1: {cpu:.1f} % of a "
               f"core over {wall:.0f} s ({updates:.0f} updates; target <= {TARGET_CPU:g} %; "
               f"the twin {twin_cpu:.1f} %; load average {load:.2f} on {os.cpu_count()} "
               "cores)")
     finally:
-        for p in procs:
-            p.terminate()
-        for p in procs:
-            try:
-                p.wait(timeout=30)
-            except subprocess.TimeoutExpired:
-                p.kill()
-        relay.close()
+        monitor.terminate()
+        try:
+            monitor.wait(timeout=30)
+        except subprocess.TimeoutExpired:
+            monitor.kill()
+        twin.close()
 
 
 def main() -> None:
