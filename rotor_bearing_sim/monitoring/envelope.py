@@ -5,6 +5,7 @@ zero mean, Hann window, power spectrum.
 A signal ``x`` is a 1-D array of N samples at ``fs`` Hz in some unit u (e.g. m/s²)."""
 from __future__ import annotations
 
+import functools
 from typing import NamedTuple
 
 import numpy as np
@@ -42,13 +43,30 @@ def band_pass(x: ArrayLike, fs: float, band: tuple[float, float]) -> np.ndarray:
     edge = 1e-6 * nyquist
     if lo <= edge and hi >= nyquist - edge:
         return a.copy()
-    if lo <= edge:
+    sos = _butterworth(lo if lo > edge else 0.0, hi if hi < nyquist - edge else 0.0, fs)
+    return signal.sosfiltfilt(sos.copy(), a)  # scipy's filter wants it writable
+
+
+@functools.lru_cache(maxsize=64)
+def _butterworth(lo: float, hi: float, fs: float) -> np.ndarray:
+    """Second-order sections of the band-pass (lo, hi) Hz at ``fs``: a low-pass if lo is 0, a
+    high-pass if hi is 0. Cached: a monitor demodulates the same bands over and over."""
+    if lo == 0.0:
         sos = signal.butter(_ORDER, hi, "lowpass", fs=fs, output="sos")
-    elif hi >= nyquist - edge:
+    elif hi == 0.0:
         sos = signal.butter(_ORDER, lo, "highpass", fs=fs, output="sos")
     else:
         sos = signal.butter(_ORDER, (lo, hi), "bandpass", fs=fs, output="sos")
-    return signal.sosfiltfilt(sos, a)
+    sos.flags.writeable = False
+    return sos
+
+
+@functools.lru_cache(maxsize=16)
+def _hann(n: int) -> np.ndarray:
+    """The periodic Hann window of n samples (cached, read-only)."""
+    window = signal.get_window("hann", n)
+    window.flags.writeable = False
+    return window
 
 
 class EnvelopeSpectrum(NamedTuple):
@@ -85,7 +103,7 @@ def power_spectrum(x: np.ndarray, fs: float) -> tuple[np.ndarray, np.ndarray]:
     B cos 2πft shows B²/2 at f). What ``scipy.signal.periodogram(x, fs, "hann",
     detrend="constant", scaling="spectrum")`` gives, without its per-call work (it sums the
     window in Python)."""
-    window = signal.get_window("hann", x.size)
+    window = _hann(x.size)
     s = np.abs(np.fft.rfft((x - x.mean()) * window)) ** 2 / float(np.sum(window)) ** 2
     s[1:x.size - x.size // 2] *= 2.0  # every bin but 0 Hz and (for even N) fs/2
     return np.fft.rfftfreq(x.size, 1.0 / fs), s

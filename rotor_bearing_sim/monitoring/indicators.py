@@ -7,7 +7,6 @@ from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import ArrayLike
-from scipy import stats
 
 from ..signals import as_signal
 
@@ -33,4 +32,6 @@ def indicators(x: ArrayLike) -> Indicators:
     peak = float(np.max(np.abs(a)))
     if rms == 0.0 or np.ptp(a) == 0.0:
         return Indicators(rms, peak, peak / rms if rms else 0.0, 0.0)
-    return Indicators(rms, peak, peak / rms, float(stats.kurtosis(a, fisher=False)))
+    d = a - a.mean()
+    d2 = d * d
+    return Indicators(rms, peak, peak / rms, float(np.mean(d2 * d2) / np.mean(d2) ** 2))
