@@ -274,3 +274,34 @@ def test_bearings_given_by_parameters():
 def test_bad_parameters_are_one_error_naming_them(params, named):
     with pytest.raises(ConfigError, match=f"'{named}'"):
         parse(params)
+
+
+# --- what the monitor added to the library ---------------------------------------------------
+@pytest.mark.parametrize("n", [51200, 4097])
+def test_the_power_spectrum_and_kurtosis_are_scipys(n):
+    from scipy import signal, stats
+
+    from rotor_bearing_sim.monitoring import indicators
+    from rotor_bearing_sim.monitoring.envelope import power_spectrum
+
+    x = np.random.default_rng(n).normal(size=n) ** 3 + 0.5
+    f, s = power_spectrum(x, FS)
+    f_ref, s_ref = signal.periodogram(x, FS, "hann", detrend="constant", scaling="spectrum")
+    np.testing.assert_array_equal(f, f_ref)
+    np.testing.assert_allclose(s, s_ref, rtol=1e-10, atol=1e-14 * s_ref.max())
+    assert indicators(x).kurtosis == pytest.approx(stats.kurtosis(x, fisher=False), rel=1e-12)
+
+
+def test_analyse_with_the_kurtogram_of_the_same_signal_is_the_same_analysis():
+    from rotor_bearing_sim.monitoring import FaultFrequencies, analyse
+
+    stream = Stream(Monitor(parse({})))
+    stream.faulty = "left_x"
+    x = stream.rows(51200)[:, 1]
+    freqs = FaultFrequencies(FREQS["f_s"], FREQS["f_c"], FREQS["bpfo"], FREQS["bpfi"],
+                             FREQS["bsf"])
+    fresh = analyse(x, FS, freqs)
+    again = analyse(x, FS, freqs, kurtogram=fresh.kurtogram)
+    assert again.levels == fresh.levels and again.assessment == fresh.assessment
+    with pytest.raises(ValueError, match="sample rate 1500 Hz too low"):
+        analyse(x[:4096], 1500.0, freqs)  # 3 BPFI + f_s = 474 Hz needs 1.9 kHz
