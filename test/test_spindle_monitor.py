@@ -264,16 +264,23 @@ def test_cwru_record_through_the_node(number, tmp_path):
     stop = threading.Event()
     try:
         orders = [a for k, v in CWRU_ORDERS.items() for a in ("-p", f"bearings.de.{k}:={v}")]
+        speed = 0.0 if number == 130 else rpm  # 130: set while running, as a tachometer would
         nodes.start("spindle_monitor", *monitor_args(
             "-p", "topic:=cwru/drive_end", "-p", "bearings.names:=['de']", "-p",
-            "bearings.de.columns:=['de']", "-p", f"speed_rpm:={rpm}", *orders),
+            "bearings.de.columns:=['de']", "-p", f"speed_rpm:={speed}", *orders),
             log=tmp_path / "monitor.log")
         wait_until(lambda: probe.node.count_subscribers("cwru/drive_end") > 0, "the monitor")
         start = time.monotonic()
         thread = publish_record(probe, "cwru/drive_end", x, fs, stop)
         if number == 130:
+            session.wait_for("de", lambda s: s[2] == "WARN" and "not turning" in s[3],
+                             "speed 0", start)
+            start = time.monotonic()
+            session.set_parameters("spindle_monitor", speed_rpm=rpm)
             found = session.wait_for("de", naming("outer race"), "outer race", start)
             print(found[3])
+            assert float(found[4]["frequency_hz"]) == pytest.approx(
+                CWRU_ORDERS["bpfo"] * rpm / 60.0, rel=0.01)
         else:
             wait_until(lambda: len([s for s in session.since(start, "de")
                                     if s[2] != "STALE"]) >= 3, "three assessments")
@@ -361,3 +368,14 @@ def test_bad_input_warns_naming_it_and_the_node_recovers(tmp_path):
     text = log.read_text()
     assert "Traceback" not in text
     assert text.count("left_x: 50 samples NaN or infinite") <= 2  # throttled (+ the change)
+
+
+def test_help_is_plain_text():
+    import subprocess
+    import sys
+
+    res = subprocess.run([str(Path(sys.executable).parent / "spindle_monitor"), "--help"],
+                         capture_output=True, text=True, timeout=60)
+    assert res.returncode == 0 and res.stdout.startswith("usage: spindle_monitor")
+    assert "``" not in res.stdout and ":func:" not in res.stdout
+    assert "bearings.<name>.bpfo" in res.stdout and "band_updates" in res.stdout

@@ -242,6 +242,16 @@ def test_the_sensors_take_turns_for_the_kurtogram(monkeypatch):
     assert per_update[2:] == [1, 1, 1, 1]  # then one sensor an update (4 sensors, 4 updates)
 
 
+def test_columns_choose_the_sensors_and_an_unknown_one_is_a_warning():
+    monitor, stream = started(columns=["left_y", "bogus"])
+    stream.seconds(2.5)
+    update = monitor.update(stream.now)
+    assert [r.name for r in update.sensors] == ["left_y"]
+    assert update.spectra.shape[1] == 1
+    (left,) = update.statuses  # right has no sensor among the columns
+    assert left.level == "WARN" and "columns bogus are no sensors" in left.message
+
+
 def test_bearings_given_by_parameters():
     """A real sensor topic: the bearing, its column and its fault orders as parameters, the
     speed changed at run time."""

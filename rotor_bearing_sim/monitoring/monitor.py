@@ -305,6 +305,8 @@ class Monitor:
         statuses = []
         for b in self._bearings:
             mine = [self._sensor(s, b, stale) for s in b.columns if s in self._phase]
+            if not mine:  # none of its sensors is among `columns`
+                continue
             sensors += mine
             problems = list(common)
             if b.freqs is None:
@@ -319,7 +321,8 @@ class Monitor:
                 f"missing:{name}", f"column {name} missing from {self.config.topic} (it has "
                 f"{','.join(self._columns)})"),))
         if stale or bearing.freqs is None or window is None or self._fs is None:
-            return SensorResult(name, bearing.name, waiting=stale)
+            return SensorResult(name, bearing.name, waiting=stale or (
+                f"waiting for the sample rate of {self.config.topic}"))
         if not window.full:
             return SensorResult(name, bearing.name, waiting=(
                 f"collecting samples: {window.pushed / self._fs:.1f} of "
@@ -395,6 +398,6 @@ def _status(bearing: BearingInput, sensors: list[SensorResult], problems: list[P
         level = WARN
     else:
         level = STALE
-        texts.append(stale or next((r.waiting for r in sensors if r.waiting), "no sensor"))
+        texts.append(stale or next(r.waiting for r in sensors if r.waiting))
     return BearingStatus(bearing.name, level, f"{bearing.name}: " + "; ".join(texts), values,
                          tuple(problems))
