@@ -398,6 +398,6 @@ def _status(bearing: BearingInput, sensors: list[SensorResult], problems: list[P
         level = WARN
     else:
         level = STALE
-        texts.append(stale or next(r.waiting for r in sensors if r.waiting))
+        texts.append(stale or next((r.waiting for r in sensors if r.waiting), "no assessment yet"))
     return BearingStatus(bearing.name, level, f"{bearing.name}: " + "; ".join(texts), values,
                          tuple(problems))
