@@ -1,13 +1,9 @@
-"""spindle_monitor end to end, every node in its own process: the twin healthy → OK for every
-bearing; an outer-race, a ball and an inner-race spall set on the running twin through its
-parameter service → the monitor names that fault of that bearing within window + 2 update
-periods, and OK again as long after the spall is removed; a faulty run recorded and replayed
-into the monitor gives the same statuses; the CWRU records published at their own rate, the
-bearing given by parameters → the outer race in 130.mat, no alarm in 97.mat (48 kHz).
-
-The fault levels reached come from the twin and the library (printed with -s); the test asks
-for WARN or ERROR naming the fault (the level the twin's spall reaches in a 2 s window lies
-near the ERROR threshold at the default speed)."""
+"""spindle_monitor end to end, every node in its own process: a faulty run of the twin
+recorded and replayed into the monitor gives the same statuses; the CWRU records published at
+their own rate, the bearing given by parameters → the outer race in 130.mat, no ERROR (at most
+one WARN) in 97.mat (48 kHz); bad input from a test publisher → a WARN naming it, and
+recovery. The helpers here (Session, the relayed spindle_config) serve
+test_spindle_monitor_twin.py too."""
 from __future__ import annotations
 
 import threading
@@ -113,77 +109,6 @@ def monitor_args(*extra: str) -> list[str]:
     return ["-p", f"window_s:={WINDOW_S}", "-p", f"update_period:={UPDATE_S}", *extra]
 
 
-@pytest.fixture(scope="module")
-def twin(tmp_path_factory):
-    """The twin at 1000 rpm and the monitor (reading the relayed configuration), running
-    through the module's tests in order."""
-    logs = tmp_path_factory.mktemp("monitor")
-    probe, nodes = Probe(), Nodes()
-    session = Session(probe)
-    try:
-        nodes.start("spindle_sim", log=logs / "twin.log")
-        nodes.start("spindle_monitor", *monitor_args("-p", f"config_topic:={RELAY}"),
-                    log=logs / "monitor.log")
-        yield session
-    finally:
-        nodes.kill_all()
-        probe.close()
-        print((logs / "monitor.log").read_text()[-3000:])
-
-
-def test_healthy_twin_is_ok_for_every_bearing(twin):
-    start = time.monotonic()
-    for bearing in ("left", "right"):
-        twin.wait_for(bearing, is_ok, "OK", start, timeout=60.0)
-    later = time.monotonic()
-    wait_until(lambda: len({s[1] for s in twin.since(later) if s[2] != "STALE"}) == 2
-               and len(twin.since(later)) >= 6, "three more updates")
-    assert not [s for s in twin.since(start) if s[2] == "ERROR"]
-
-
-def inject(twin, bearing: str, part: str, name: str, **fault) -> None:
-    """Set a spall on the running twin: the monitor names it within the latency; removed,
-    OK again within the same."""
-    params = {f"bearings.{bearing}.faults.{part}.{k}": v for k, v in fault.items()}
-    start = time.monotonic()
-    twin.set_parameters("spindle_sim", **params)
-    found = twin.wait_for(bearing, naming(name), name, start, timeout=30.0)
-    latency = found[0] - start
-    wait_until(lambda: time.monotonic() > found[0] + 3 * UPDATE_S, "three more updates")
-    faulty = [f"{s[2]} {s[3]}" for s in twin.since(start, bearing)]
-    print(f"{bearing} {part}: reported after {latency:.1f} s: {faulty}")
-    assert latency <= LATENCY_S + SLACK_S, faulty
-    start = time.monotonic()
-    twin.set_parameters("spindle_sim", **{f"bearings.{bearing}.faults.{part}.depth": 0.0})
-    cleared = twin.wait_for(bearing, is_ok, "OK after the spall is removed", start)
-    print(f"{bearing} {part} removed: OK after {cleared[0] - start:.1f} s")
-    assert cleared[0] - start <= LATENCY_S + SLACK_S
-
-
-def test_outer_race_spall_in_the_load_zone(twin):
-    inject(twin, "left", "outer_race", "outer race", depth=2e-5, width=1e-3,
-           position_deg=270.0)
-
-
-def test_ball_spall(twin):
-    inject(twin, "left", "ball", "ball", depth=2e-5, width=1e-3)
-
-
-def test_inner_race_spall_under_a_radial_cutting_force(twin):
-    """At 3000 rpm (the bands follow the speed: the monitor's speed_rpm value) with 200 N
-    radial cutting force."""
-    start = time.monotonic()
-    twin.set_parameters("spindle_sim", speed_rpm=3000.0)
-    wait_until(lambda: twin.wrench.get_subscription_count() > 0, "the twin's cutting_force")
-    msg = Wrench()
-    msg.force.x = 200.0
-    twin.wrench.publish(msg)
-    for bearing in ("left", "right"):
-        twin.wait_for(bearing, lambda s: is_ok(s) and s[4].get("speed_rpm") == "3000",
-                      "OK at 3000 rpm", start)
-    inject(twin, "left", "inner_race", "inner race", depth=2e-5, width=1e-3)
-
-
 # --- replay ----------------------------------------------------------------------------------
 def test_a_replayed_faulty_run_gives_the_same_statuses(tmp_path):
     probe, nodes = Probe(), Nodes()
@@ -283,10 +208,13 @@ def test_cwru_record_through_the_node(number, tmp_path):
                 CWRU_ORDERS["bpfo"] * rpm / 60.0, rel=0.01)
         else:
             wait_until(lambda: len([s for s in session.since(start, "de")
-                                    if s[2] != "STALE"]) >= 3, "three assessments")
+                                    if s[2] != "STALE"]) >= 4, "four assessments")
             statuses = [s for s in session.since(start, "de") if s[2] != "STALE"]
             print([s[3] for s in statuses])
-            assert all(s[2] == "OK" for s in statuses), statuses
+            # no ERROR; the library itself gives this normal record 12-13 dB at BPFO in 2 of
+            # 31 of its 2 s windows (a WARN), the other windows stay below 12 dB
+            assert not [s for s in statuses if s[2] == "ERROR"], statuses
+            assert len([s for s in statuses if s[2] == "WARN"]) <= 1, statuses
         stop.set()
         thread.join(timeout=5.0)
     finally:

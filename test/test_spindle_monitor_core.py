@@ -231,7 +231,7 @@ def test_the_sensors_take_turns_for_the_kurtogram(monkeypatch):
     original = analysis.fast_kurtogram
     monkeypatch.setattr(analysis, "fast_kurtogram",
                         lambda *a, **k: calls.append(1) or original(*a, **k))
-    monitor, stream = started()
+    monitor, stream = started(band_updates=4)
     per_update = []
     for _ in range(6):
         stream.seconds(1.0)

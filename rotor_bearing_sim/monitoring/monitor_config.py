@@ -41,10 +41,10 @@ PARAMETERS: tuple[ParamSpec, ...] = (
               low_open=True),
     ParamSpec("window_s", float, 2.0, "s", "length of the signal analysed at each update",
               0.0, 3600.0, low_open=True),
-    ParamSpec("band_updates", int, 4, "", "each sensor's demodulation band is chosen anew by "
-              "the Fast Kurtogram every this many updates (staggered over the sensors) and "
-              "whenever its window restarts; 1 = every update, as the offline analysis does",
-              1, 10000),
+    ParamSpec("band_updates", int, 8, "", "each sensor's demodulation band is chosen anew by "
+              "the Fast Kurtogram every this many updates (the sensors take turns: with 4, "
+              "one every other update) and whenever its window restarts; 1 = every update, "
+              "as the offline analysis does", 1, 10000),
     ParamSpec("warn_db", float, _DEFAULTS.thresholds.warn_db, "dB", "a fault band this far "
               "above the local floor of the envelope spectrum is a warning", 0.0, 1000.0,
               low_open=True),
@@ -128,7 +128,7 @@ class MonitorConfig:
     config_topic: str = "spindle_config"
     update_period: float = 1.0
     window_s: float = 2.0
-    band_updates: int = 4
+    band_updates: int = 8
     spectrum_max_hz: float = 0.0
     settings: Settings = field(default_factory=Settings)
     bearings: tuple[OrderBearing, ...] = ()
