@@ -26,6 +26,8 @@ from rotor_bearing_sim.model import Rotor
 WINDOW_S, UPDATE_S = 2.0, 1.0
 #: the issue's latency, and what DDS delivery and a shared machine's scheduling add to it
 LATENCY_S, SLACK_S = WINDOW_S + 2 * UPDATE_S, 1.5
+#: the twin's start: longer with a cold compiled-kernel cache (a changed kernel) on a busy machine
+STARTUP_S = 180.0
 RELAY = "monitor_test/spindle_config"
 FAULTY = ("WARN", "ERROR")
 CWRU = Path(__file__).resolve().parents[2] / "shared" / "data" / "cwru"
@@ -123,7 +125,8 @@ def test_a_replayed_faulty_run_gives_the_same_statuses(tmp_path):
         live = nodes.start("spindle_monitor", *monitor_args("-p", f"config_topic:={RELAY}"),
                            log=tmp_path / "live.log")
         start = time.monotonic()
-        session.wait_for("left", lambda s: s[2] != "STALE", "a live assessment", start, 60.0)
+        session.wait_for("left", lambda s: s[2] != "STALE", "a live assessment", start,
+                         STARTUP_S)
         wait_until(lambda: len([s for s in session.since(start, "left")
                                 if s[2] != "STALE"]) >= 6, "six live assessments")
         for proc in (live, recorder, twin):

@@ -18,6 +18,7 @@ from test_spindle_monitor import (
     LATENCY_S,
     RELAY,
     SLACK_S,
+    STARTUP_S,
     UPDATE_S,
     Session,
     is_ok,
@@ -47,7 +48,7 @@ def twin(tmp_path_factory):
 def test_healthy_twin_is_ok_for_every_bearing(twin):
     start = time.monotonic()
     for bearing in ("left", "right"):
-        twin.wait_for(bearing, is_ok, "OK", start, timeout=60.0)
+        twin.wait_for(bearing, is_ok, "OK", start, timeout=STARTUP_S)
     later = time.monotonic()
     wait_until(lambda: len({s[1] for s in twin.since(later) if s[2] != "STALE"}) == 2
                and len(twin.since(later)) >= 6, "three more updates")
