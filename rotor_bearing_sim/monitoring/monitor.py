@@ -24,10 +24,11 @@ from typing import NamedTuple, Sequence
 
 import numpy as np
 
+from ..config import ConfigError
 from .analysis import Analysis, analyse, highest_band_hz
 from .assessment import ERROR, OK, WARN
 from .kurtogram import Kurtogram
-from .monitor_config import BearingInput, MonitorConfig
+from .monitor_config import BearingInput, MonitorConfig, bearings_from_spindle_config
 
 __all__ = ["INDICATOR_COLUMNS", "STALE", "BearingStatus", "Monitor", "Problem",
            "SampleWindow", "SensorResult", "Update", "indicator_row"]
@@ -173,9 +174,6 @@ class Monitor:
     def set_spindle_config(self, text: str) -> None:
         """The bearings, sensors and frequencies of a ``spindle_config`` text; one that is no
         configuration is a problem (the previous bearings stay)."""
-        from ..config import ConfigError
-        from .monitor_config import bearings_from_spindle_config
-
         try:
             bearings = bearings_from_spindle_config(text)
         except ConfigError as e:
@@ -214,14 +212,19 @@ class Monitor:
         self._kurtograms.pop(sensor, None)
         self._results.pop(sensor, None)
 
+    def _restart_all(self) -> None:
+        for s in self._phase:
+            self._restart(s)
+
     def reject(self, reason: str, now: float) -> None:
         """A block of the topic that could not be read (``reason``): WARN for ``window_s``."""
         count = self._dropped[1] + 1 if self._dropped else 1
         self._dropped = (now, count, Problem("dropped", f"{self.config.topic}: message dropped"
                                              f" ({reason})"))
         self._received = now
-        self._t_last = None  # the samples that follow do not continue the window
+        self._t_last = None
         self._columns = None
+        self._restart_all()  # its samples are lost: what follows does not continue them
 
     def feed(self, columns: Sequence[str], rows: np.ndarray, now: float) -> None:
         """A block of the topic: ``rows`` (n × columns) with the labels ``columns``, one of
@@ -252,8 +255,7 @@ class Monitor:
         elif self._t_last is not None and abs(t[0] - self._t_last - dt) > _JUMP * dt:
             self.events.append(f"{self.config.topic}: time jumps from {self._t_last:.6f} s to "
                                f"{t[0]:.6f} s: the windows restart")
-            for s in self._windows:
-                self._restart(s)
+            self._restart_all()
         for s in self._phase:
             if s in columns:
                 self._windows[s].push(rows[:, columns.index(s)], float(t[-1]))
@@ -264,8 +266,7 @@ class Monitor:
     def _set_rate(self, fs: float) -> None:
         self.events.append(f"{self.config.topic}: sample rate {fs:.6g} Hz")
         self._fs = fs
-        for s in self._phase:
-            self._restart(s)
+        self._restart_all()
         self._windows.clear()
         self._add_windows(fs)
 
