@@ -120,7 +120,7 @@ def run_tool(scratch: Path, tool: str, args) -> subprocess.CompletedProcess:
         pytest.fail(f"{tool} {' '.join(args)}: still running after {NODE_TIMEOUT_S} s (accepted)")
 
 
-NODES = ("spindle_sim", "mcap_recorder", "mcap_player")
+NODES = ("spindle_sim", "mcap_recorder", "mcap_player", "spindle_monitor")
 SHORT = ["-p", "max_duration:=0.05", "-p", "real_time_factor:=0.0"]  # spindle_sim, if accepted
 UNWRITABLE = "/proc/no_such_dir_here/out"  # cannot be created, even by root
 
@@ -241,6 +241,11 @@ ROWS = [
     ("spindle_dataset", ["study_ok.yaml", "--out", "o", "--workers", "0"], "--workers"),
     ("spindle_dataset", ["study_ok.yaml", "--out", "o", "--scheduler", "here"], "--scheduler"),
     ("spindle_dataset", ["study_ok.yaml", "--out", "o", "--format", "csv"], "--format"),
+    ("spindle_monitor", ["--ros-args", "-p", "window_s:=-1.0"], "window_s"),
+    ("spindle_monitor", ["--ros-args", "-p", "warn_db:=30.0"], "error_db"),
+    ("spindle_monitor", ["--ros-args", "-p", "bearings.names:=['de']"], "bearings.de.columns"),
+    ("spindle_monitor", ["--ros-args", "-p", "columns:=['a,b']"], "columns"),
+    ("spindle_monitor", ["--ros-args", "-p", "nonsense:=1"], "nonsense"),
 ]
 
 
