@@ -281,19 +281,26 @@ class McapLog:
             return found[0] if len(found) == 1 else None
         return max(inside, key=len)
 
-    def configs(self, near: str = "/") -> list[tuple[int, SpindleConfig]]:
-        """(log_time_ns, configuration) of every recorded ``spindle_config`` message (see
+    def config_texts(self, near: str = "/") -> list[tuple[int, str]]:
+        """(log_time_ns, YAML text) of every recorded ``spindle_config`` message (see
         :meth:`config_topic`), in log-time order."""
         topic = self.config_topic(near)
         if topic is None:
             return []
+        return sorted(((log_ns, m.data) for log_ns, _, m in self._messages(topic, STRING_TYPE)),
+                      key=lambda tc: tc[0])
+
+    def configs(self, near: str = "/") -> list[tuple[int, SpindleConfig]]:
+        """(log_time_ns, configuration) of every recorded ``spindle_config`` message (see
+        :meth:`config_topic`), in log-time order."""
         out = []
-        for log_ns, _, m in self._messages(topic, STRING_TYPE):
+        for log_ns, text in self.config_texts(near):
             try:
-                out.append((log_ns, config_from_yaml(m.data)))
+                out.append((log_ns, config_from_yaml(text)))
             except ConfigError as e:
-                raise LogError(f"{topic}: recorded configuration is invalid: {e}") from None
-        return sorted(out, key=lambda tc: tc[0])
+                raise LogError(f"{self.config_topic(near)}: recorded configuration is invalid: "
+                               f"{e}") from None
+        return out
 
 
 def config_at(configs: list[tuple[int, SpindleConfig]], log_time_ns: int

@@ -1,8 +1,12 @@
 """PNG figures of a signal and its spectrum (matplotlib, Agg): time trace, amplitude spectrum
-with the characteristic lines marked and named, x–y orbit (Fig 9a), spectrogram.
+with the characteristic lines marked and named, x–y orbit (Fig 9a), spectrogram; squared
+envelope spectra with the bearing fault bands marked, and the Fast Kurtogram.
 
 Each ``plot_*`` function draws into a given Axes; :func:`analysis_figure` composes them and
-:func:`spectrum_png` writes that of a :class:`log_analysis.SignalSpectrum`.
+:func:`spectrum_png` writes that of a :class:`log_analysis.SignalSpectrum`;
+:func:`envelope_png` writes the envelope analysis of a log
+(:class:`envelope_analysis.EnvelopeReport`), :func:`envelope_comparison_png` two of them side
+by side (healthy and faulty).
 Values are SI; axes show them with an SI prefix (µm, MN/m, ...).
 """
 from __future__ import annotations
@@ -15,6 +19,7 @@ from typing import TYPE_CHECKING, Mapping, Sequence
 import matplotlib
 
 matplotlib.use("Agg")
+import matplotlib.patches  # noqa: E402
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 from matplotlib.figure import Figure  # noqa: E402
@@ -24,12 +29,16 @@ from .model import spectra  # noqa: E402
 from .model.spectra import Peak  # noqa: E402
 
 if TYPE_CHECKING:
+    from .envelope_analysis import EnvelopeReport, SensorEnvelope
     from .log_analysis import SignalSpectrum
+    from .monitoring import FaultFrequencies, Kurtogram
 
 _PREFIXES = {-12: "p", -9: "n", -6: "µ", -3: "m", 0: "", 3: "k", 6: "M", 9: "G"}
 #: colour of each family of characteristic lines
 FAMILY_COLOURS = {"shaft": "tab:blue", "bearing": "tab:red", "sideband": "tab:purple",
                   "natural": "tab:green"}
+#: dB shown below the top of a dB axis (amplitude spectra: 120 dB = the 1e-6 of the log axis)
+DB_RANGE = 120.0
 
 
 def si_scale(values, unit: str) -> tuple[float, str]:
@@ -93,27 +102,40 @@ def _spread(xs: Sequence[float], gap: float) -> np.ndarray:
 
 def plot_spectrum(ax, frequencies_hz, amplitudes, name: str, unit: str, *,
                   lines: Mapping[str, float] | None = None, peaks: Sequence[Peak] = (),
-                  log_amplitude: bool = False, f_max: float | None = None,
+                  log_amplitude: bool = False, db: bool = False, f_max: float | None = None,
                   table: int = 10, table_ax=None) -> None:
-    """Amplitude spectrum up to ``f_max``. The ``lines`` in range are dotted verticals, named
-    above the axes (colour by :func:`line_family`; bold when a peak carries the name); the
-    ``table`` largest ``peaks`` are numbered markers, listed in ``table_ax`` (an Axes of their
-    own, e.g. beside the spectrum; default: inside ``ax``)."""
+    """Amplitude spectrum up to ``f_max``, on a linear, ``log_amplitude`` or ``db`` axis (dB
+    re the largest amplitude shown, DB_RANGE of it). The ``lines`` in range are dotted
+    verticals, named above the axes (colour by :func:`line_family`; bold when a peak carries
+    the name); the ``table`` largest ``peaks`` are numbered markers, listed in ``table_ax`` (an
+    Axes of their own, e.g. beside the spectrum; default: inside ``ax``)."""
     f = np.asarray(frequencies_hz, dtype=float)
     a = np.asarray(amplitudes, dtype=float)
     f_max = float(f[-1]) if f_max is None else min(float(f_max), float(f[-1]))
     band = f <= f_max
     k, u = si_scale(a[band][1:] if band.sum() > 1 else a, unit)
     top = float(a[band].max() * k) or 1.0
-    ax.plot(f[band], a[band] * k, lw=0.8, color="0.1")
+    if db:
+        ref = top / k
+
+        def shown(v):
+            return spectra.decibels(v, ref)
+    else:
+        def shown(v):
+            return np.asarray(v) * k
+    ax.plot(f[band], shown(a[band]), lw=0.8, color="0.1")
     ax.set_xlim(0.0, f_max)
     ax.set_xlabel("frequency (Hz)")
-    ax.set_ylabel(f"amplitude of {name}" + (f" ({u})" if u else ""))
-    if log_amplitude:
-        ax.set_yscale("log")
-        ax.set_ylim(top * 1e-6, top * 3.0)
+    if db:
+        ax.set_ylabel(f"amplitude of {name} (dB re {top:.3g}" + (f" {u})" if u else ")"))
+        ax.set_ylim(-DB_RANGE, 6.0)
     else:
-        ax.set_ylim(0.0, top * 1.12)
+        ax.set_ylabel(f"amplitude of {name}" + (f" ({u})" if u else ""))
+        if log_amplitude:
+            ax.set_yscale("log")
+            ax.set_ylim(top * 1e-6, top * 3.0)
+        else:
+            ax.set_ylim(0.0, top * 1.12)
     ax.grid(True, lw=0.3, alpha=0.5)
 
     shown = {n: v for n, v in (lines or {}).items() if v <= f_max}
@@ -135,9 +157,9 @@ def plot_spectrum(ax, frequencies_hz, amplitudes, name: str, unit: str, *,
     listed = sorted((p for p in peaks if p.frequency_hz <= f_max),
                     key=lambda p: -p.amplitude)[:table]
     for i, p in enumerate(listed, 1):
-        ax.plot(p.frequency_hz, p.amplitude * k, "v", ms=4.5, color="tab:orange", mec="0.2",
+        ax.plot(p.frequency_hz, shown(p.amplitude), "v", ms=4.5, color="tab:orange", mec="0.2",
                 mew=0.4)
-        ax.annotate(str(i), (p.frequency_hz, p.amplitude * k), xytext=(0, 4),
+        ax.annotate(str(i), (p.frequency_hz, shown(p.amplitude)), xytext=(0, 4),
                     textcoords="offset points", ha="center", fontsize=7, color="0.2")
     families = [fam for fam in FAMILY_COLOURS if any(line_family(n) == fam for n in shown)]
     if families:
@@ -207,7 +229,7 @@ def plot_spectrogram(ax, frequencies_hz, times_s, amplitudes, *, f_max: float | 
 
 def analysis_figure(t, x, frequencies_hz, amplitudes, *, name: str, unit: str, title: str = "",
                     lines: Mapping[str, float] | None = None, peaks: Sequence[Peak] = (),
-                    log_amplitude: bool = False, f_max: float | None = None,
+                    log_amplitude: bool = False, db: bool = False, f_max: float | None = None,
                     orbit: tuple[np.ndarray, np.ndarray] | None = None,
                     spectrogram: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None
                     ) -> Figure:
@@ -219,7 +241,8 @@ def analysis_figure(t, x, frequencies_hz, amplitudes, *, name: str, unit: str, t
     plot_trace(fig.add_subplot(grid[0, 0]), t, x, name, unit)
     spec_ax = fig.add_subplot(grid[1, 0] if orbit is not None else grid[1, :])
     plot_spectrum(spec_ax, frequencies_hz, amplitudes, name, unit, lines=lines, peaks=peaks,
-                  log_amplitude=log_amplitude, f_max=f_max, table_ax=fig.add_subplot(grid[0, 1]))
+                  log_amplitude=log_amplitude, db=db, f_max=f_max,
+                  table_ax=fig.add_subplot(grid[0, 1]))
     if orbit is not None:
         plot_orbit(fig.add_subplot(grid[1, 1]), *orbit)
     if spectrogram is not None:
@@ -245,10 +268,12 @@ def _spectrum_range(result: "SignalSpectrum") -> float:
 
 def spectrum_png(result: "SignalSpectrum", path: str, *, orbit: bool = False,
                  spectrogram: bool = False, segment_s: float | None = None,
-                 log_amplitude: bool = False, f_max: float | None = None) -> None:
+                 log_amplitude: bool = False, db: bool = False, f_max: float | None = None
+                 ) -> None:
     """Write trace and spectrum of ``result`` as PNG; ``orbit`` adds the x–y orbit (ValueError
     if the signal has none), ``spectrogram`` a spectrogram with segments of ``segment_s`` s
-    (default about 1/8 of the window; ValueError if it does not fit). The spectrum ends at
+    (default about 1/8 of the window; ValueError if it does not fit); ``log_amplitude`` or
+    ``db`` the amplitude axis (:func:`plot_spectrum`). The spectrum ends at
     ``f_max`` Hz (default: 15 % above the highest peak or 2f_o, at most Nyquist)."""
     if orbit and result.orbit is None:
         raise ValueError(f"{result.topic} has no x and y columns for an orbit")
@@ -265,6 +290,158 @@ def spectrum_png(result: "SignalSpectrum", path: str, *, orbit: bool = False,
     fig = analysis_figure(
         result.t, result.values, result.frequencies_hz, result.amplitudes,
         name=result.signal, unit=result.unit, title=title, lines=result.lines,
-        peaks=result.peaks, log_amplitude=log_amplitude, f_max=top,
+        peaks=result.peaks, log_amplitude=log_amplitude, db=db, f_max=top,
         orbit=result.orbit if orbit else None, spectrogram=spec)
+    save(fig, path)
+
+
+# --- envelope spectra ------------------------------------------------------------------------
+#: colour of each fault's bands (keys of monitoring.FAULTS)
+FAULT_COLOURS = {"bpfo": "tab:red", "bpfi": "tab:blue", "bsf": "tab:green", "ftf": "tab:purple"}
+#: dB shown below the top of an envelope spectrum's dB axis
+ENVELOPE_DB_RANGE = 40.0
+
+
+def envelope_range(freqs: "FaultFrequencies", harmonics: int = 3) -> float:
+    """Hz an envelope plot spans: 10 % above the highest fault band."""
+    from .monitoring import fault_bands
+
+    return 1.1 * max(c for families in fault_bands(freqs, harmonics).values()
+                     for family in families for c in family)
+
+
+def plot_envelope(ax, f, S, freqs: "FaultFrequencies", *, name: str, unit: str = "",
+                  levels=None, db: bool = True, f_max: float | None = None,
+                  harmonics: int = 3, tolerance: float = 0.02) -> None:
+    """Squared envelope spectrum ``S`` (power, unit⁴) over ``f`` (Hz) up to ``f_max`` (default
+    :func:`envelope_range`), in dB re its median (the floor fault levels are measured from) or
+    linear; the fault bands of ``freqs`` (:func:`monitoring.fault_bands`) shaded ±
+    ``tolerance``: carriers (BPFO, BPFI, 2×BSF, FTF and harmonics) dashed and named, sidebands
+    (BPFI ± f_s, 2×BSF ± f_c) dotted. ``levels`` (:func:`monitoring.fault_levels`) go into the
+    legend."""
+    from .monitoring import FAULTS, fault_bands
+
+    f = np.asarray(f, dtype=float)
+    s = np.asarray(S, dtype=float)
+    f_max = min(envelope_range(freqs, harmonics) if f_max is None else float(f_max),
+                float(f[-1]))
+    shown = (f > 0.0) & (f <= f_max)
+    if db:
+        floor = float(np.median(s[shown])) or 1.0
+        y = spectra.decibels(s[shown], floor, power=True)
+        ax.set_ylabel(f"{name}: dB re median")
+        ax.set_ylim(max(float(y.min()), -10.0), max(float(y.max()) + 8.0, ENVELOPE_DB_RANGE / 2))
+    else:
+        k, u = si_scale(s[shown], f"({unit})⁴" if unit else "")
+        y = s[shown] * k
+        ax.set_ylabel(f"{name}" + (f" ({u})" if u else ""))
+        ax.set_ylim(0.0, float(y.max()) * 1.15 or 1.0)
+    ax.plot(f[shown], y, lw=0.7, color="0.1")
+    ax.set_xlim(0.0, f_max)
+    ax.set_xlabel("envelope frequency (Hz)")
+    ax.grid(True, lw=0.3, alpha=0.5)
+    trans = blended_transform_factory(ax.transData, ax.transAxes)
+    handles = []
+    for key, families in fault_bands(freqs, harmonics).items():
+        colour = FAULT_COLOURS[key]
+        part, line = FAULTS[key]
+        for k, family in enumerate(families, 1):
+            for j, centre in enumerate(family):
+                if centre > f_max:
+                    continue
+                ax.axvspan(centre * (1 - tolerance), centre * (1 + tolerance), color=colour,
+                           alpha=0.12 if j == 0 else 0.06, lw=0)
+                ax.axvline(centre, color=colour, lw=0.7, ls="--" if j == 0 else ":",
+                           alpha=0.8 if j == 0 else 0.5)
+                if j == 0:
+                    text = line if k == 1 else (f"{2 * k}×BSF" if key == "bsf"
+                                                else f"{k}×{line}")
+                    ax.text(centre, 0.99, text, transform=trans, rotation=90, ha="right",
+                            va="top", fontsize=6.5, color=colour)
+        level = "" if levels is None or key not in levels else f" {levels[key].level_db:+.0f} dB"
+        handles.append(plt.Line2D([], [], color=colour, ls="--", lw=1.0,
+                                  label=f"{part} ({line}){level}"))
+    ax.legend(handles=handles, loc="upper right", fontsize=6.5, framealpha=0.85)
+
+
+def plot_kurtogram(ax, kurtogram: "Kurtogram", fs: float) -> None:
+    """The Fast Kurtogram: spectral kurtosis over frequency (0 … fs/2) and level, its best
+    band outlined."""
+    table = kurtogram.kurtosis
+    ax.imshow(table, aspect="auto", origin="upper", cmap="viridis", interpolation="nearest",
+              extent=(0.0, fs / 2.0, table.shape[0] - 0.5, -0.5))
+    rows = list(kurtogram.levels)
+    r = rows.index(kurtogram.level)
+    lo, hi = kurtogram.band_hz
+    ax.add_patch(matplotlib.patches.Rectangle((lo, r - 0.5), hi - lo, 1.0, fill=False,
+                                              ec="white", lw=1.2))
+    ax.set_yticks(range(len(rows)), [f"{v:.1f}" for v in rows], fontsize=6)
+    ax.set_ylabel("level")
+    ax.set_xlabel("frequency (Hz)")
+    ax.set_title(f"kurtogram: {lo:.0f}–{hi:.0f} Hz, SK {kurtogram.max_kurtosis:.2g}",
+                 fontsize=8)
+
+
+def _sensor_title(report: "EnvelopeReport", sensor: "SensorEnvelope") -> str:
+    a = sensor.analysis
+    lo, hi = a.band_hz
+    return (f"{sensor.column} ({sensor.bearing}), band {lo:.0f}–{hi:.0f} Hz "
+            f"({'given' if report.band else 'kurtogram'}): {a.assessment.status} "
+            f"{a.assessment.reason}")
+
+
+def _plot_sensor(ax, report: "EnvelopeReport", sensor: "SensorEnvelope", db: bool,
+                 f_max: float | None) -> None:
+    a = sensor.analysis
+    plot_envelope(ax, a.spectrum.f, a.spectrum.S, report.frequencies[sensor.bearing],
+                  name=f"{sensor.column} squared envelope", unit=report.unit, levels=a.levels,
+                  db=db, f_max=f_max, harmonics=report.settings.harmonics,
+                  tolerance=report.settings.tolerance)
+    ax.set_title(_sensor_title(report, sensor), loc="left", fontsize=8)
+
+
+def _report_title(report: "EnvelopeReport") -> str:
+    speed = "" if report.speed_rpm is None else f", {report.speed_rpm:g} rpm"
+    return (f"{os.path.basename(report.log)}: {report.topic}{speed}, {report.start_s:.3g}–"
+            f"{report.end_s:.3g} s, {report.samples} samples at {report.sample_rate_hz:.6g} Hz, "
+            f"resolution {report.frequency_resolution_hz:.3g} Hz")
+
+
+def envelope_png(report: "EnvelopeReport", path: str, *, db: bool = True,
+                 f_max: float | None = None) -> None:
+    """Write the envelope analysis ``report`` as PNG: per sensor its squared envelope
+    spectrum with the fault bands (:func:`plot_envelope`, dB by default) and, when the
+    kurtogram chose the band, the kurtogram beside it."""
+    rows = len(report.sensors)
+    kurt = report.band is None
+    fig = plt.figure(figsize=(13.0, 2.7 * rows + 0.6), layout="constrained")
+    grid = fig.add_gridspec(rows, 2 if kurt else 1, width_ratios=[3.0, 1.0] if kurt else None)
+    for i, sensor in enumerate(report.sensors):
+        _plot_sensor(fig.add_subplot(grid[i, 0]), report, sensor, db, f_max)
+        if kurt:
+            plot_kurtogram(fig.add_subplot(grid[i, 1]), sensor.analysis.kurtogram,
+                           report.sample_rate_hz)
+    fig.suptitle(_report_title(report), fontsize=10)
+    save(fig, path)
+
+
+def envelope_comparison_png(before: "EnvelopeReport", after: "EnvelopeReport", path: str, *,
+                            titles: tuple[str, str] = ("healthy", "faulty"), db: bool = True,
+                            f_max: float | None = None) -> None:
+    """Write two envelope analyses of the same sensors side by side as PNG (e.g. healthy and
+    faulty), sensor by sensor, on the same frequency axis."""
+    rows = len(after.sensors)
+    fig = plt.figure(figsize=(14.0, 2.6 * rows + 0.6), layout="constrained")
+    grid = fig.add_gridspec(rows, 2)
+    columns = {s.column: s for s in before.sensors}
+    for i, sensor in enumerate(after.sensors):
+        for j, (report, s) in enumerate(((before, columns.get(sensor.column)),
+                                         (after, sensor))):
+            ax = fig.add_subplot(grid[i, j])
+            if s is not None:
+                _plot_sensor(ax, report, s, db, f_max)
+                ax.set_title(f"{titles[j]}, t = {report.start_s:.3g}–{report.end_s:.3g} s: "
+                             + _sensor_title(report, s), loc="left", fontsize=7.5)
+    fig.suptitle(f"{os.path.basename(after.log)}: squared envelope spectra, {titles[0]} and "
+                 f"{titles[1]}", fontsize=10)
     save(fig, path)

@@ -24,8 +24,8 @@ from scipy import signal
 
 from ..signals import as_signal, check_rate
 
-__all__ = ["Peak", "amplitude_spectrum", "characteristic_lines", "find_peaks", "label_peaks",
-           "spectrogram", "uniform_sample_rate"]
+__all__ = ["Peak", "amplitude_spectrum", "characteristic_lines", "decibels", "find_peaks",
+           "label_peaks", "spectrogram", "uniform_sample_rate"]
 
 
 def _check_signal(x: ArrayLike, sample_rate: float, minimum: int = 2) -> np.ndarray:
@@ -75,6 +75,17 @@ def spectrogram(x: ArrayLike, sample_rate: float, segment_length: int | None = N
     frames = np.lib.stride_tricks.sliding_window_view(x, segment_length)[::hop]
     times = (np.arange(len(frames)) * hop + 0.5 * (segment_length - 1)) / sample_rate
     return np.fft.rfftfreq(segment_length, 1.0 / sample_rate), times, _amplitudes(frames).T
+
+
+def decibels(values: ArrayLike, reference: float, power: bool = False,
+             floor_db: float = -300.0) -> np.ndarray:
+    """``values`` in dB re ``reference`` (> 0, same unit): 20 log10(v/ref) for amplitudes,
+    10 log10(v/ref) for ``power`` quantities (power spectra); zeros give ``floor_db``."""
+    if not (reference > 0.0 and math.isfinite(reference)):
+        raise ValueError(f"reference must be a positive finite number, got {reference!r}")
+    ratio = np.asarray(values, dtype=float) / reference
+    tiny = 10.0 ** (floor_db / (10.0 if power else 20.0))
+    return (10.0 if power else 20.0) * np.log10(np.maximum(ratio, tiny))
 
 
 def uniform_sample_rate(t: ArrayLike, tolerance: float = 0.5) -> float:

@@ -53,17 +53,19 @@ class Analysis:
 
 
 def analyse(x: ArrayLike, fs: float, freqs: FaultFrequencies,
-            settings: Settings = Settings()) -> Analysis:
+            settings: Settings = Settings(), band: tuple[float, float] | None = None
+            ) -> Analysis:
     """Analyse ``x`` (N ≥ 256, any unit) sampled at ``fs`` Hz from a bearing of characteristic
     frequencies ``freqs``. The kurtogram's band must lie above the highest fault band and be
-    at least as wide (so that the envelope holds every band and the band no line of them)."""
+    at least as wide (so that the envelope holds every band and the band no line of them);
+    a given ``band`` (lo, hi) Hz is demodulated instead (the kurtogram is still reported)."""
     a = as_signal(x, minimum=256)
     top = max(c for families in fault_bands(freqs, settings.harmonics).values()
               for family in families for c in family)
     nlevel = max(1, min(settings.nlevel, int(math.log2(a.size) - 7)))
     white = cepstral_prewhitening(a) if settings.prewhiten else a
     kurtogram = fast_kurtogram(white, fs, nlevel, min_bandwidth_hz=top, min_frequency_hz=top)
-    spectrum = envelope_spectrum(white, fs, band=kurtogram.band_hz)
+    spectrum = envelope_spectrum(white, fs, band=kurtogram.band_hz if band is None else band)
     levels = fault_levels(spectrum.f, spectrum.S, freqs, settings.tolerance, settings.harmonics)
     return Analysis(indicators(a), indicators(band_pass(a, fs, spectrum.band)), kurtogram,
                     spectrum, levels, assess(levels, settings.thresholds))
