@@ -19,8 +19,8 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from . import monitoring
-from .config import SpindleConfig, frequencies_from_yaml
-from .interface import ACCELEROMETERS, column_unit
+from .config import ConfigError, SpindleConfig, frequencies_from_yaml
+from .interface import ACCELEROMETER_UNIT, ACCELEROMETERS, column_unit
 from .logs import LogError, McapLog, config_at
 from .model import spectra
 from .monitoring import Analysis, Assessment, FaultFrequencies, Settings
@@ -28,11 +28,10 @@ from .monitoring import Analysis, Assessment, FaultFrequencies, Settings
 __all__ = ["BearingStatus", "EnvelopeReport", "SensorEnvelope", "analyse", "bearing_status",
            "fault_frequencies"]
 
-ACCELEROMETER_UNIT = "m/s²"
 #: status order, mildest first
 STATUSES = ("OK", "WARN", "ERROR")
 #: frequency keys of monitoring.FaultFrequencies in the characteristic_frequencies block
-FREQUENCY_KEYS = ("f_s", "f_c", "bpfo", "bpfi", "bsf")
+FAULT_FREQUENCY_KEYS = ("f_s", "f_c", "bpfo", "bpfi", "bsf")
 
 
 @dataclass(frozen=True)
@@ -73,9 +72,10 @@ def bearing_status(bearing: str, sensors: list[SensorEnvelope]) -> BearingStatus
 @dataclass(frozen=True)
 class EnvelopeReport:
     """The envelope analysis of ``topic`` over [``start_s``, ``end_s``] (``samples`` rows at
-    ``sample_rate_hz``; the columns' ``unit``): ``sensors`` column by column, ``bearings`` by name, the bearings'
-    ``frequencies`` (Hz) and ``contact_angles_deg`` (α_p), their ``source`` ('spindle_config'
-    or 'model'), ``band`` the demodulation band if given (None: the Fast Kurtogram's)."""
+    ``sample_rate_hz``; the columns' ``unit``): ``sensors`` column by column, ``bearings`` by
+    name, the bearings' ``frequencies`` (Hz) and ``contact_angles_deg`` (α_p), their
+    ``source`` ('spindle_config' or 'model'), ``band`` the demodulation band if given (None:
+    the Fast Kurtogram's)."""
 
     log: str
     topic: str
@@ -101,7 +101,8 @@ class EnvelopeReport:
     def as_dict(self) -> dict:
         """The JSON result of ``spindle_fft --envelope --json``."""
         return {
-            "log": self.log, "topic": self.topic, "unit": self.unit, "start_s": self.start_s, "end_s": self.end_s,
+            "log": self.log, "topic": self.topic, "unit": self.unit, "start_s": self.start_s,
+            "end_s": self.end_s,
             "samples": self.samples, "sample_rate_hz": self.sample_rate_hz,
             "frequency_resolution_hz": self.frequency_resolution_hz,
             "speed_rpm": self.speed_rpm,
@@ -109,7 +110,7 @@ class EnvelopeReport:
             "frequencies_source": self.source,
             "characteristic_frequencies_hz": {
                 b: {"contact_angle_deg": self.contact_angles_deg.get(b),
-                    **{k: getattr(f, k) for k in FREQUENCY_KEYS}}
+                    **{k: getattr(f, k) for k in FAULT_FREQUENCY_KEYS}}
                 for b, f in self.frequencies.items()},
             "sensors": [s.as_dict() for s in self.sensors],
             "bearings": {b: {"status": s.assessment.status, "fault": s.assessment.fault,
@@ -124,7 +125,7 @@ class EnvelopeReport:
 def fault_frequencies(block: dict[str, float]) -> FaultFrequencies:
     """The monitoring library's frequencies from one bearing's ``characteristic_frequencies``
     entry (Hz; its contact_angle_deg is not one of them)."""
-    return FaultFrequencies(**{k: float(block[k]) for k in FREQUENCY_KEYS})
+    return FaultFrequencies(**{k: float(block[k]) for k in FAULT_FREQUENCY_KEYS})
 
 
 def _frequencies(log: McapLog, near: str, log_ns: int, cfg: SpindleConfig
@@ -132,7 +133,10 @@ def _frequencies(log: McapLog, near: str, log_ns: int, cfg: SpindleConfig
     """{bearing: characteristic_frequencies entry} at ``log_ns`` and where they came from."""
     texts = log.config_texts(near)
     before = [text for t, text in texts if t <= log_ns] or [texts[0][1]]
-    recorded = frequencies_from_yaml(before[-1])
+    try:
+        recorded = frequencies_from_yaml(before[-1])
+    except ConfigError as e:
+        raise LogError(f"recorded spindle_config: {e}") from None
     if recorded:
         return recorded, "spindle_config"
     from .model.rotor import Rotor  # the model only for a log without the block
@@ -225,7 +229,8 @@ def analyse(log: McapLog | str | os.PathLike, *, topic: str | None = None,
         sensors.append(SensorEnvelope(c, where[c], a))
     statuses = {b: bearing_status(b, [s for s in sensors if s.bearing == b]) for b in freqs}
     return EnvelopeReport(
-        os.fspath(log.path), table.topic, _unit(table.topic, columns), rate, float(t[0]), float(t[-1]), n, cfg.speed_rpm,
+        os.fspath(log.path), table.topic, _unit(table.topic, columns), rate, float(t[0]),
+        float(t[-1]), n, cfg.speed_rpm,
         None if band is None else (float(band[0]), float(band[1])), source, freqs,
         {b: blocks[b].get("contact_angle_deg", math.nan) for b in freqs}, sensors, statuses,
         settings, warnings)

@@ -118,12 +118,12 @@ def plot_spectrum(ax, frequencies_hz, amplitudes, name: str, unit: str, *,
     if db:
         ref = top / k
 
-        def shown(v):
+        def scaled(v):
             return spectra.decibels(v, ref)
     else:
-        def shown(v):
+        def scaled(v):
             return np.asarray(v) * k
-    ax.plot(f[band], shown(a[band]), lw=0.8, color="0.1")
+    ax.plot(f[band], scaled(a[band]), lw=0.8, color="0.1")
     ax.set_xlim(0.0, f_max)
     ax.set_xlabel("frequency (Hz)")
     if db:
@@ -157,9 +157,9 @@ def plot_spectrum(ax, frequencies_hz, amplitudes, name: str, unit: str, *,
     listed = sorted((p for p in peaks if p.frequency_hz <= f_max),
                     key=lambda p: -p.amplitude)[:table]
     for i, p in enumerate(listed, 1):
-        ax.plot(p.frequency_hz, shown(p.amplitude), "v", ms=4.5, color="tab:orange", mec="0.2",
+        ax.plot(p.frequency_hz, scaled(p.amplitude), "v", ms=4.5, color="tab:orange", mec="0.2",
                 mew=0.4)
-        ax.annotate(str(i), (p.frequency_hz, shown(p.amplitude)), xytext=(0, 4),
+        ax.annotate(str(i), (p.frequency_hz, scaled(p.amplitude)), xytext=(0, 4),
                     textcoords="offset points", ha="center", fontsize=7, color="0.2")
     families = [fam for fam in FAMILY_COLOURS if any(line_family(n) == fam for n in shown)]
     if families:

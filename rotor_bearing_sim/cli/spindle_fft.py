@@ -24,8 +24,8 @@ import sys
 
 from .. import envelope_analysis, log_analysis
 from ..interface import ACCELEROMETERS, POSE
-from ..monitoring import FAULTS
 from ..logs import LogError
+from ..monitoring import FAULTS
 from . import common
 
 PROG = "spindle_fft"
