@@ -28,6 +28,8 @@ from .monitoring import Analysis, Assessment, FaultFrequencies, Settings
 __all__ = ["BearingStatus", "EnvelopeReport", "SensorEnvelope", "analyse", "bearing_status",
            "fault_frequencies"]
 
+#: the cage line (FTF, the lowest fault band) lies at least this many bins above 0 Hz
+RESOLVED_CAGE_BINS = 3.0
 #: status order, mildest first
 STATUSES = ("OK", "WARN", "ERROR")
 #: frequency keys of monitoring.FaultFrequencies in the characteristic_frequencies block
@@ -220,6 +222,11 @@ def analyse(log: McapLog | str | os.PathLike, *, topic: str | None = None,
     blocks, source = _frequencies(log, table.topic, int(log_ns[0]), cfg)
     where = _sensor_bearings(cfg, columns, bearing)
     freqs = {b: fault_frequencies(blocks[b]) for b in dict.fromkeys(where.values())}
+    f_c = min(f.f_c for f in freqs.values())
+    if n < RESOLVED_CAGE_BINS * rate / f_c:
+        raise LogError(f"window [{lo:g}, {hi:g}] s is too short: its resolution {rate / n:.3g} "
+                       f"Hz does not resolve the cage line FTF {f_c:.4g} Hz from 0 Hz (need "
+                       f"{RESOLVED_CAGE_BINS / f_c:.3g} s)")
     sensors = []
     for i, c in enumerate(columns):
         try:

@@ -16,10 +16,12 @@ def contact_angle(bearing) -> float:
     return math.radians(bearing.contact_angle_deg)
 
 
-def bearing_lines(bearing, speed_rpm: float) -> dict[str, float]:
-    """f_s, f_c, f_o (BPFO), bpfi, bsf in Hz."""
+def bearing_lines(bearing, speed_rpm: float, angle: float | None = None) -> dict[str, float]:
+    """f_s, f_c, f_o (BPFO), bpfi, bsf in Hz at the contact angle ``angle`` (rad; default the
+    free angle α_o)."""
     f_s = speed_rpm / 60.0
-    g = bearing.ball_diameter * math.cos(contact_angle(bearing)) / bearing.pitch_diameter
+    angle = contact_angle(bearing) if angle is None else angle
+    g = bearing.ball_diameter * math.cos(angle) / bearing.pitch_diameter
     f_c = 0.5 * f_s * (1.0 - g)
     nb = bearing.ball_count
     return {"f_s": f_s, "f_c": f_c, "f_o": nb * f_c, "bpfi": nb * (f_s - f_c),

@@ -1,6 +1,9 @@
 """spindle_fft and rotor_bearing_sim.logs on synthetic MCAP logs in the twin's layout, written
 with mcap_ros2's writer (ros2msg schemas, CDR): JSON keys, lines from the recorded
-spindle_config, PNGs, and one-line errors with exit code 2."""
+spindle_config, PNGs, and one-line errors with exit code 2. ``--envelope`` on the housing
+accelerometers of offline simulations of the default spindle (healthy, and with an outer-race
+spall on the left bearing) written in the twin's layout: the spall's BPFO against theory at the
+operating contact angle, the band given or the kurtogram's, dB plots."""
 import json
 import math
 import subprocess
@@ -14,6 +17,7 @@ from reference_lines import bearing_lines
 from rotor_bearing_sim.cli import spindle_fft
 from rotor_bearing_sim.config import load_config, to_yaml
 from rotor_bearing_sim.interface import (
+    ACCELEROMETERS,
     ARRAY_TYPE,
     CONFIG,
     MATRIX_LABELS,
@@ -23,8 +27,10 @@ from rotor_bearing_sim.interface import (
     STIFFNESS_COLUMNS,
     STIFFNESS_SAMPLES,
     STRING_TYPE,
+    accelerometer_columns,
 )
 from rotor_bearing_sim.logs import LogError, McapLog, parse_element
+from rotor_bearing_sim.model.spectra import decibels
 
 SEP = "=" * 80
 ARRAY_MSG = ("MultiArrayLayout layout\nfloat64[] data\n"
@@ -406,3 +412,194 @@ def test_analysis_as_a_library(log, tmp_path):
         plots.spectrum_png(k35, str(tmp_path / "k.png"), orbit=True)
     with pytest.raises(LogError, match="start/end window"):
         log_analysis.analyse(path, start_s=10.0)
+
+
+# --- --envelope: the condition monitor's analysis of a log --------------------------------------
+SPALL = ["bearings.left.faults.outer_race.depth:=2.0e-5",
+         "bearings.left.faults.outer_race.width:=1.0e-3",
+         "bearings.left.faults.outer_race.position_deg:=270.0"]
+ENV_START, ENV_DURATION = 0.5, 2.0  # s: past the start-up transient, the monitor's window_s
+
+
+def write_accelerometer_log(path, overrides=(), seconds=2.6, frequencies=True):
+    """The twin's accelerometers (an offline run of the default spindle) and its
+    spindle_config (with or without the characteristic_frequencies block) as the twin
+    publishes them: 0.1 s per message."""
+    from rotor_bearing_sim.model.dynamics import Simulator
+
+    cfg = load_config(None, list(overrides))
+    sim = Simulator(cfg)
+    s = sim.run(int(seconds * sim.sample_rate))
+    rows = np.column_stack([s.t, s.accelerometers])
+    columns = accelerometer_columns(sim.accelerometer_names)
+    blocks = sim.rotor.operating_frequencies(cfg.speed_rpm) if frequencies else None
+    with open(path, "wb") as f:
+        w = Writer(f)
+        arr = w.register_msgdef(ARRAY_TYPE, ARRAY_MSG)
+        txt = w.register_msgdef(STRING_TYPE, STRING_MSG)
+        w.write_message(f"/{CONFIG}", txt, {"data": to_yaml(cfg, frequencies=blocks)},
+                        log_time=T0_NS, publish_time=T0_NS)
+        per = int(0.1 * sim.sample_rate)
+        for k in range(0, len(rows), per):
+            ns = T0_NS + int(round((rows[k, 0] + 0.1) * 1e9))
+            w.write_message(f"/{ACCELEROMETERS}", arr, _array(rows[k:k + per], columns),
+                            log_time=ns, publish_time=ns)
+        w.finish()
+    return cfg, s
+
+
+@pytest.fixture(scope="module")
+def faulty(tmp_path_factory):
+    path = tmp_path_factory.mktemp("envelope") / "faulty.mcap"
+    cfg, samples = write_accelerometer_log(path, SPALL)
+    return str(path), cfg, samples
+
+
+def envelope_json(capsys, path, *argv):
+    return run_json(capsys, path, "--envelope", "--start", str(ENV_START), "--duration",
+                    str(ENV_DURATION), *argv)
+
+
+def test_envelope_finds_the_outer_race_spall(faulty, capsys):
+    """The left bearing's status names its outer race, BPFO ≥ 10 dB above the floor within
+    1 % of theory's BPFO at the operating contact angle α_p (closed form, the angle the
+    recorded spindle_config states, above the free angle α_o as preload makes it)."""
+    path, cfg, _ = faulty
+    res = envelope_json(capsys, path)
+    assert res["topic"] == f"/{ACCELEROMETERS}" and res["band"] == "kurtogram"
+    assert res["samples"] == int(ENV_DURATION * cfg.simulation.sample_rate)
+    assert res["frequencies_source"] == "spindle_config"
+    recorded = res["characteristic_frequencies_hz"]["left"]
+    alpha_o = math.radians(cfg.bearings[0].contact_angle_deg)
+    alpha_p = math.radians(recorded["contact_angle_deg"])
+    assert alpha_o < alpha_p < alpha_o + math.radians(5.0)
+    theory = bearing_lines(cfg.bearings[0], cfg.speed_rpm, alpha_p)
+    assert recorded["bpfo"] == pytest.approx(theory["f_o"], rel=1e-9)
+    left = res["bearings"]["left"]
+    assert left["status"] in ("WARN", "ERROR") and left["fault"] == "bpfo", left
+    assert left["level_db"] >= 10.0 and "outer race (BPFO" in left["reason"]
+    assert left["frequency_hz"] == pytest.approx(theory["f_o"], rel=0.01)
+    assert {s["column"]: s["bearing"] for s in res["sensors"]} == {
+        "left_x": "left", "left_y": "left", "right_x": "right", "right_y": "right"}
+
+
+def test_envelope_levels_are_the_monitor_library_s_over_the_window(faulty, capsys):
+    """The levels are monitoring.analyse's with its default settings over the samples
+    t ∈ [start, start + duration), the call and window the spindle_monitor node makes."""
+    from rotor_bearing_sim.monitoring import FaultFrequencies, analyse
+
+    path, cfg, samples = faulty
+    res = envelope_json(capsys, path)
+    fs = cfg.simulation.sample_rate
+    i0 = int(round(ENV_START * fs))
+    block = res["characteristic_frequencies_hz"]["left"]
+    freqs = FaultFrequencies(**{k: block[k] for k in ("f_s", "f_c", "bpfo", "bpfi", "bsf")})
+    x = samples.accelerometers[i0:i0 + int(ENV_DURATION * fs), 1]  # left_y
+    direct = analyse(x, fs, freqs)
+    sensor = next(s for s in res["sensors"] if s["column"] == "left_y")
+    assert sensor["band_hz"] == pytest.approx(list(direct.band_hz))
+    for key, level in direct.levels.items():
+        assert sensor["levels_db"][key] == pytest.approx(level.level_db, abs=1e-9)
+
+
+def test_envelope_of_a_healthy_spindle_is_ok(tmp_path, capsys):
+    path = tmp_path / "healthy.mcap"
+    write_accelerometer_log(path)
+    res = envelope_json(capsys, str(path))
+    assert {b: s["status"] for b, s in res["bearings"].items()} == {"left": "OK", "right": "OK"}
+
+
+def test_envelope_band_given(faulty, capsys):
+    """--band demodulates that band on every sensor (around the 4 kHz housing resonance: the
+    spall's BPFO is still the left bearing's highest band)."""
+    path, _, _ = faulty
+    res = envelope_json(capsys, path, "--band", "2500", "5500")
+    assert res["band"] == "given"
+    assert all(s["band_hz"] == [2500.0, 5500.0] for s in res["sensors"])
+    left = next(s for s in res["sensors"] if s["column"] == "left_y")
+    assert max(left["levels_db"], key=left["levels_db"].get) == "bpfo"
+    assert left["peaks_hz"]["bpfo"] == pytest.approx(
+        res["characteristic_frequencies_hz"]["left"]["bpfo"], rel=0.01)
+
+
+def test_kurtogram_is_the_default_band(faulty, capsys):
+    path, _, _ = faulty
+    assert envelope_json(capsys, path, "--kurtogram") == envelope_json(capsys, path)
+
+
+def test_envelope_columns_and_bearing(faulty, capsys):
+    path, _, _ = faulty
+    res = envelope_json(capsys, path, "--column", "left_y,right_y")
+    assert [s["column"] for s in res["sensors"]] == ["left_y", "right_y"]
+    one = envelope_json(capsys, path, "--column", "right_y", "--bearing", "left")
+    assert list(one["bearings"]) == ["left"] and one["sensors"][0]["bearing"] == "left"
+
+
+def test_envelope_frequencies_from_the_model_without_the_block(tmp_path, faulty, capsys):
+    """A log whose spindle_config carries no characteristic frequencies: the model's, from the
+    recorded configuration, the same values."""
+    path = tmp_path / "old.mcap"
+    write_accelerometer_log(path, SPALL, seconds=1.0, frequencies=False)
+    old = run_json(capsys, str(path), "--envelope")
+    new = run_json(capsys, faulty[0], "--envelope", "--end", "1.0")
+    assert old["frequencies_source"] == "model"
+    for b, block in new["characteristic_frequencies_hz"].items():
+        for k, v in block.items():
+            assert old["characteristic_frequencies_hz"][b][k] == pytest.approx(v, rel=1e-12)
+
+
+def test_envelope_text_and_plots(faulty, tmp_path, capsys):
+    path, _, _ = faulty
+    db, linear = tmp_path / "db.png", tmp_path / "linear.png"
+    args = [path, "--envelope", "--start", str(ENV_START), "--duration", str(ENV_DURATION)]
+    assert spindle_fft.main([*args, "--plot", str(db)]) == 0
+    out = capsys.readouterr().out
+    assert "BPFO dB" in out and "left: " in out and "outer race (BPFO" in out
+    assert spindle_fft.main([*args, "--plot", str(linear), "--no-db"]) == 0
+    capsys.readouterr()
+    assert not np.array_equal(_png_ok(db), _png_ok(linear))
+
+
+def test_db_amplitude_spectrum(log, tmp_path, capsys):
+    path, _, _ = log
+    out = tmp_path / "db.png"
+    assert spindle_fft.main([path, "--plot", str(out), "--db"]) == 0
+    _png_ok(out)
+    capsys.readouterr()
+
+
+def test_decibels():
+    """20 log10 of amplitude ratios, 10 log10 of power ratios."""
+    assert decibels([10.0, 1.0, 0.1], 1.0) == pytest.approx([20.0, 0.0, -20.0])
+    assert decibels([100.0, 2.0], 2.0, power=True) == pytest.approx(
+        [10 * math.log10(50.0), 0.0])
+    assert decibels([0.0], 1.0)[0] == -300.0
+    with pytest.raises(ValueError, match="reference"):
+        decibels([1.0], 0.0)
+
+
+@pytest.mark.parametrize("argv, fragment", [
+    (["{faulty}", "--envelope", "--band", "5000", "3000"], "--band 5000 3000"),
+    (["{faulty}", "--envelope", "--band", "1000", "20000"], "half the sample rate"),
+    (["{faulty}", "--band", "1000", "2000"], "--band needs --envelope"),
+    (["{faulty}", "--kurtogram"], "--kurtogram needs --envelope"),
+    (["{faulty}", "--envelope", "--band", "1", "2", "--kurtogram"], "not allowed with"),
+    (["{faulty}", "--envelope", "--element", "3,5"], "--element: not with --envelope"),
+    (["{faulty}", "--envelope", "--bearing", "middle"], "--bearing 'middle'"),
+    (["{faulty}", "--envelope", "--column", "left_z"], "no column 'left_z'"),
+    (["{faulty}", "--envelope", "--start", "2.5"], "too short"),
+    (["{faulty}", "--envelope", "--start", "2.595"], "needs 256"),
+    (["{faulty}", "--envelope", "--db"], "--db needs --plot"),
+    (["{faulty}", "--topic", ACCELEROMETERS, "--column", "left_y", "--duration", "1"],
+     "--duration: only with --envelope"),
+    (["{log}", "--envelope"], "no topic 'accelerometers'"),
+    (["{log}", "--envelope", "--topic", POSE, "--column", "y"], "give --bearing"),
+])
+def test_bad_envelope_arguments(log, faulty, capsys, argv, fragment):
+    argv = [a.format(log=log[0], faulty=faulty[0]) for a in argv]
+    assert spindle_fft.main(argv) == 2
+    captured = capsys.readouterr()
+    lines = captured.err.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith("spindle_fft: error: "), captured.err
+    assert fragment in lines[0]
+    assert captured.out == ""
