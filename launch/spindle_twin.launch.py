@@ -1,19 +1,23 @@
-"""The spindle twin and the MCAP recorder, on a ROS 2 install with ``launch`` (not installable
-from PyPI: start the two console scripts by hand otherwise, see the README)::
+"""The spindle twin, its condition monitor and the MCAP recorder, on a ROS 2 install with
+``launch`` (not installable from PyPI: start the console scripts by hand otherwise, see the
+README)::
 
     ros2 launch rotor_bearing_sim spindle_twin.launch.py [params_file:=FILE] [output:=run.mcap]
-        [wait_for_subscribers:=1]
+        [wait_for_subscribers:=1] [monitor:=true]
 
-Both nodes read ``params_file`` (its ``spindle_sim:`` and ``mcap_recorder:`` sections, or
-``/**``); the default is the shipped grinding spindle. The recorder records the twin's topics;
-the twin holds its time at 0 until each of its topics has ``wait_for_subscribers`` subscribers
+The nodes read ``params_file`` (its ``spindle_sim:``, ``spindle_monitor:`` and
+``mcap_recorder:`` sections, or ``/**``); the default is the shipped grinding spindle. The
+recorder records the twin's topics (/diagnostics with the monitor's statuses among them); the
+twin holds its time at 0 until each of its topics has ``wait_for_subscribers`` subscribers
 (default 1: the recorder's), so the recording starts at t = 0. Set it to 0 if the recorder's
-``topics`` leave some of the twin's topics out.
+``topics`` leave some of the twin's topics out. ``monitor:=false`` leaves the condition
+monitor (``spindle_monitor`` on the housing accelerometers) out.
 """
 import os
 
 from ament_index_python.packages import get_package_share_directory
 from launch.actions import DeclareLaunchArgument
+from launch.conditions import IfCondition
 from launch.substitutions import LaunchConfiguration
 from launch_ros.actions import Node
 
@@ -26,7 +30,8 @@ def generate_launch_description():
     return LaunchDescription([
         DeclareLaunchArgument(
             "params_file", default_value=os.path.join(share, "config", "grinding_spindle.yaml"),
-            description="ROS 2 parameters file for the twin (and the recorder)"),
+            description="ROS 2 parameters file for the twin (and the monitor, the "
+                        "recorder)"),
         DeclareLaunchArgument(
             "wait_for_subscribers", default_value="1",
             description="the twin starts once each of its topics has this many subscribers"),
@@ -34,10 +39,16 @@ def generate_launch_description():
             "output", default_value="",
             description="MCAP file or directory of the recording "
                         "('' = ./spindle_<UTC time>.mcap)"),
+        DeclareLaunchArgument(
+            "monitor", default_value="true",
+            description="run the condition monitor spindle_monitor on the accelerometers"),
         Node(package="rotor_bearing_sim", executable="spindle_sim", name="spindle_sim",
              parameters=[params,
                          {"wait_for_subscribers": LaunchConfiguration("wait_for_subscribers")}],
              output="screen"),
+        Node(package="rotor_bearing_sim", executable="spindle_monitor", name="spindle_monitor",
+             parameters=[params], output="screen",
+             condition=IfCondition(LaunchConfiguration("monitor"))),
         Node(package="rotor_bearing_sim", executable="mcap_recorder", name="mcap_recorder",
              parameters=[params, {"output": LaunchConfiguration("output")}], output="screen"),
     ])

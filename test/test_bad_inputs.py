@@ -155,6 +155,9 @@ ROWS = [
     ("spindle_demo", ["--out", UNWRITABLE], "--out"),
     ("spindle_demo", ["--config", "broken.yaml"], "broken.yaml"),
     ("spindle_demo", ["--config", "noposition.yaml"], "bearings.left.position"),
+    ("spindle_demo", ["--duration", "4"], "--fault-at"),
+    ("spindle_demo", ["--fault-at", "9"], "--fault-at"),
+    ("spindle_demo", ["--fault-at", "nan"], "--fault-at"),
     # spindle_fft
     ("spindle_fft", ["missing.mcap"], "missing.mcap"),
     ("spindle_fft", ["latin1.yaml"], "latin1.yaml"),
@@ -164,6 +167,11 @@ ROWS = [
     ("spindle_fft", ["good.mcap", "--fmax", "-1e3"], "--fmax"),
     ("spindle_fft", ["good.mcap", "--plot", "/sys/spectrum.png"], "--plot"),
     ("spindle_fft", ["corrupt.mcap"], "corrupt.mcap"),
+    ("spindle_fft", ["good.mcap", "--envelope"], "no topic 'accelerometers'"),
+    ("spindle_fft", ["good.mcap", "--envelope", "--band", "500", "100"], "--band 500 100"),
+    ("spindle_fft", ["good.mcap", "--envelope", "--band", "100"], "--band"),
+    ("spindle_fft", ["good.mcap", "--band", "100", "500"], "--band needs --envelope"),
+    ("spindle_fft", ["good.mcap", "--envelope", "--duration", "-1"], "--duration"),
     # spindle_reproduce
     ("spindle_reproduce", ["--out", "a_file"], "--out"),
     ("spindle_reproduce", ["--out", UNWRITABLE], "--out"),
