@@ -13,15 +13,17 @@ from rotor_bearing_sim.config import load_config
 from rotor_bearing_sim.interface import (
     ACCELEROMETERS,
     DIAGNOSTICS,
+    ENVELOPE_SPECTRUM,
+    MONITOR_INDICATORS,
     POSE_STAMPED,
     TWIN_TOPICS,
     accelerometer_columns,
+    envelope_spectrum_columns,
 )
+from rotor_bearing_sim.monitoring.monitor import INDICATOR_COLUMNS
 
 LAYOUT = Path(__file__).resolve().parent.parent / "config" / "foxglove_layout.json"
-#: the monitor's topics and statuses (the spindle_monitor node's contract)
-MONITOR_INDICATORS = "monitor/indicators"
-ENVELOPE_SPECTRUM = "monitor/envelope_spectrum"
+#: the monitor's /diagnostics status names: this and the bearing's name
 STATUS_PREFIX = "spindle_monitor: "
 PANELS = {"Plot", "StateTransitions", "DiagnosticSummary", "DiagnosticStatusPanel"}
 SCRIPT_PREFIX = "/studio_script/"
@@ -107,7 +109,7 @@ def test_script_fields_are_columns(layout):
     and the plots use only those fields, as whole arrays ([:]) labelled by the column."""
     sensors = [s.name for s in load_config().sensors]
     columns = {"/" + ACCELEROMETERS: accelerometer_columns(sensors).split(","),
-               "/" + ENVELOPE_SPECTRUM: ["frequency_hz", *sensors]}
+               "/" + ENVELOPE_SPECTRUM: envelope_spectrum_columns(sensors).split(",")}
     outputs = scripts(layout)
     for inputs, fields in outputs.values():
         (source,) = inputs
@@ -127,8 +129,7 @@ def test_script_fields_are_columns(layout):
 def test_indicator_indices_are_the_monitor_s_columns(layout):
     """monitor/indicators is a table (a row per sensor, INDICATOR_COLUMNS): a path data[i]
     plots row i // columns, column i % columns, which the series label names."""
-    monitor = pytest.importorskip("rotor_bearing_sim.monitoring.monitor")
-    columns = monitor.INDICATOR_COLUMNS
+    columns = INDICATOR_COLUMNS
     sensors = [s.name for s in load_config().sensors]
     indexed = 0
     for pid, config in layout["configById"].items():

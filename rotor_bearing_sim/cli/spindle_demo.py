@@ -37,6 +37,7 @@ from ..interface import (
     ACCELERATION_COLUMNS,
     CLOCK,
     DIAGNOSTICS,
+    MONITOR_TOPICS,
     POSE,
     POSE_COLUMNS,
     STIFFNESS_COLUMNS,
@@ -52,9 +53,8 @@ POLL_S = 0.1  # s between checks of the children and of a stop request
 PR_SET_PDEATHSIG = 1  # prctl option (linux/prctl.h)
 #: set by SIGINT / SIGTERM while the nodes run
 STOP = threading.Event()
-#: the monitor's node name, its topics (recorded with the twin's) and its statuses' prefix
+#: the monitor's node name (its topics are recorded with the twin's) and its statuses' prefix
 MONITOR = "spindle_monitor"
-MONITOR_TOPICS = ("monitor/indicators", "monitor/envelope_spectrum")
 STATUS_PREFIX = MONITOR + ": "
 #: s analysed by the monitor (its window_s) and between its updates (update_period)
 WINDOW_S = 2.0
@@ -244,10 +244,11 @@ class Watcher:
             if new == old:
                 continue
             self.statuses[bearing] = new
+            message = status.message.removeprefix(f"{bearing}: ")
             self.transitions.append({"t": self.sim_time, "bearing": bearing, "from": old,
-                                     "to": new, "message": status.message})
+                                     "to": new, "message": message})
             change = new if old is None else f"{old} → {new}"
-            print(f"t={self.sim_time:.1f} s {bearing}: {change} {status.message}", flush=True)
+            print(f"t={self.sim_time:.1f} s {bearing}: {change} {message}", flush=True)
 
     def close(self) -> None:
         self.executor.shutdown()
