@@ -20,8 +20,8 @@ import numpy as np
 
 from . import monitoring
 from .config import ConfigError, SpindleConfig, frequencies_from_yaml
-from .interface import ACCELEROMETER_UNIT, ACCELEROMETERS, column_unit
-from .logs import LogError, McapLog, config_at
+from .interface import ACCELEROMETERS
+from .logs import ArraySeries, LogError, McapLog, config_at
 from .model import spectra
 from .monitoring import Analysis, Assessment, FaultFrequencies, Settings
 
@@ -236,18 +236,16 @@ def analyse(log: McapLog | str | os.PathLike, *, topic: str | None = None,
         sensors.append(SensorEnvelope(c, where[c], a))
     statuses = {b: bearing_status(b, [s for s in sensors if s.bearing == b]) for b in freqs}
     return EnvelopeReport(
-        os.fspath(log.path), table.topic, _unit(table.topic, columns), rate, float(t[0]),
+        os.fspath(log.path), table.topic, _unit(table, columns), rate, float(t[0]),
         float(t[-1]), n, cfg.speed_rpm,
         None if band is None else (float(band[0]), float(band[1])), source, freqs,
         {b: blocks[b].get("contact_angle_deg", math.nan) for b in freqs}, sensors, statuses,
         settings, warnings)
 
 
-def _unit(topic: str, columns: tuple[str, ...]) -> str:
+def _unit(table: ArraySeries, columns: tuple[str, ...]) -> str:
     """The columns' common unit ('' if they differ or are unknown)."""
-    if topic.strip("/").split("/")[-1] == ACCELEROMETERS:
-        return ACCELEROMETER_UNIT
-    units = {column_unit(c) for c in columns}
+    units = {table.unit(c) for c in columns}
     return units.pop() if len(units) == 1 else ""
 
 

@@ -329,7 +329,7 @@ def plot_envelope(ax, f, S, freqs: "FaultFrequencies", *, name: str, unit: str =
     if db:
         floor = float(np.median(s[shown])) or 1.0
         y = spectra.decibels(s[shown], floor, power=True)
-        ax.set_ylabel(f"{name}: dB re median")
+        ax.set_ylabel(f"{name} (dB re median)")
         ax.set_ylim(max(float(y.min()), -10.0), max(float(y.max()) + 8.0, ENVELOPE_DB_RANGE / 2))
     else:
         k, u = si_scale(s[shown], f"({unit})⁴" if unit else "")
@@ -382,22 +382,22 @@ def plot_kurtogram(ax, kurtogram: "Kurtogram", fs: float) -> None:
                  fontsize=8)
 
 
-def _sensor_title(report: "EnvelopeReport", sensor: "SensorEnvelope") -> str:
+def _sensor_title(report: "EnvelopeReport", sensor: "SensorEnvelope", when: str = "") -> str:
     a = sensor.analysis
     lo, hi = a.band_hz
-    return (f"{sensor.column} ({sensor.bearing}), band {lo:.0f}–{hi:.0f} Hz "
-            f"({'given' if report.band else 'kurtogram'}): {a.assessment.status} "
-            f"{a.assessment.reason}")
+    verdict = a.assessment.status + ("" if a.assessment.fault is None
+                                     else f" {a.assessment.reason}")
+    return (f"{when}{sensor.column} ({sensor.bearing}), band {lo:.0f}–{hi:.0f} Hz "
+            f"({'given' if report.band else 'kurtogram'}): {verdict}")
 
 
 def _plot_sensor(ax, report: "EnvelopeReport", sensor: "SensorEnvelope", db: bool,
-                 f_max: float | None) -> None:
+                 f_max: float | None, when: str = "") -> None:
     a = sensor.analysis
     plot_envelope(ax, a.spectrum.f, a.spectrum.S, report.frequencies[sensor.bearing],
-                  name=f"{sensor.column} squared envelope", unit=report.unit, levels=a.levels,
-                  db=db, f_max=f_max, harmonics=report.settings.harmonics,
-                  tolerance=report.settings.tolerance)
-    ax.set_title(_sensor_title(report, sensor), loc="left", fontsize=8)
+                  name=sensor.column, unit=report.unit, levels=a.levels, db=db, f_max=f_max,
+                  harmonics=report.settings.harmonics, tolerance=report.settings.tolerance)
+    ax.set_title(_sensor_title(report, sensor, when), loc="left", fontsize=8)
 
 
 def _report_title(report: "EnvelopeReport") -> str:
@@ -429,19 +429,24 @@ def envelope_comparison_png(before: "EnvelopeReport", after: "EnvelopeReport", p
                             titles: tuple[str, str] = ("healthy", "faulty"), db: bool = True,
                             f_max: float | None = None) -> None:
     """Write two envelope analyses of the same sensors side by side as PNG (e.g. healthy and
-    faulty), sensor by sensor, on the same frequency axis."""
+    faulty), sensor by sensor, on the same axes."""
     rows = len(after.sensors)
-    fig = plt.figure(figsize=(14.0, 2.6 * rows + 0.6), layout="constrained")
+    fig = plt.figure(figsize=(14.0, 2.5 * rows + 0.6), layout="constrained")
     grid = fig.add_gridspec(rows, 2)
     columns = {s.column: s for s in before.sensors}
     for i, sensor in enumerate(after.sensors):
+        pair = []
         for j, (report, s) in enumerate(((before, columns.get(sensor.column)),
                                          (after, sensor))):
             ax = fig.add_subplot(grid[i, j])
             if s is not None:
-                _plot_sensor(ax, report, s, db, f_max)
-                ax.set_title(f"{titles[j]}, t = {report.start_s:.3g}–{report.end_s:.3g} s: "
-                             + _sensor_title(report, s), loc="left", fontsize=7.5)
-    fig.suptitle(f"{os.path.basename(after.log)}: squared envelope spectra, {titles[0]} and "
-                 f"{titles[1]}", fontsize=10)
+                _plot_sensor(ax, report, s, db, f_max,
+                             when=f"{titles[j]} {report.start_s:.3g}–{report.end_s:.3g} s: ")
+                pair.append(ax)
+        low = min(ax.get_ylim()[0] for ax in pair)
+        high = max(ax.get_ylim()[1] for ax in pair)
+        for ax in pair:
+            ax.set_ylim(low, high)
+    fig.suptitle(f"{os.path.basename(after.log)}: squared envelope spectra of "
+                 f"{after.topic}, {titles[0]} and {titles[1]}", fontsize=10)
     save(fig, path)
