@@ -1,5 +1,6 @@
 """``spindle_demo``: the main job of ``make demo``: the twin, its condition monitor and the
-recorder on the embedded default, a bearing fault injected while they run.
+recorder on the embedded default at ``--speed-rpm`` (6000), a bearing fault injected while
+they run.
 
 Starts ``mcap_recorder``, ``spindle_monitor`` and ``spindle_sim`` (as ``ros2 run`` would, each
 its own process) for a bounded simulated time. The twin runs healthy until ``--fault-at``
@@ -63,6 +64,9 @@ UPDATE_S = 1.0
 FAULT_BEARING = "left"
 FAULT = {"depth": 2.0e-5, "width": 1.0e-3, "position_deg": 270.0}
 LEVELS = {0: "OK", 1: "WARN", 2: "ERROR", 3: "STALE"}
+#: rpm the demo runs at: at the configuration's 1000 rpm the spall's BPFO line stands some
+#: 17 dB above the floor of a 2-s window (229 impacts, WARN); at 6000 rpm over 20 dB (ERROR)
+SPEED_RPM = 6000.0
 
 
 class NodeFailure(RuntimeError):
@@ -77,6 +81,10 @@ def build_parser() -> common.Parser:
                             "from the log.")
     p.add_argument("--duration", type=common.positive_float, default=10.0, metavar="S",
                    help="simulated seconds (default 10)")
+    p.add_argument("--speed-rpm", type=common.finite_float, default=SPEED_RPM, metavar="RPM",
+                   help=f"spindle speed (default {SPEED_RPM:g}, a grinding speed at which the "
+                   "spall stands well above the monitor's error threshold; replaces "
+                   "-p speed_rpm)")
     p.add_argument("--fault-at", type=common.finite_float, metavar="S",
                    help=f"simulated s at which the spall is set (default 40 %% of the "
                    f"duration; at least {WINDOW_S + 0.5:g} s of healthy run and "
@@ -142,10 +150,12 @@ def _request_stop(_signum, _frame) -> None:
 
 def _configure(args) -> SpindleConfig:
     cfg = common.config_from_args(args)
-    try:
-        cfg = cfg.with_parameters(real_time_factor=args.real_time_factor)
-    except ConfigError as e:
-        raise common.UsageError(f"--real-time-factor {args.real_time_factor:g}: {e}") from None
+    for option, name, value in (("--real-time-factor", "real_time_factor", args.real_time_factor),
+                                ("--speed-rpm", "speed_rpm", args.speed_rpm)):
+        try:
+            cfg = cfg.with_parameters(**{name: value})
+        except ConfigError as e:
+            raise common.UsageError(f"{option} {value:g}: {e}") from None
     # the log's arrays (float64): pose, acceleration, bearing loads, every n-th K^cg
     columns = (len(POSE_COLUMNS.split(",")) + len(ACCELERATION_COLUMNS.split(","))
                + 1 + 5 * len(cfg.bearings) + 1 + len(cfg.sensors)
