@@ -205,7 +205,7 @@ def analyse(log: McapLog | str | os.PathLike, *, topic: str | None = None,
     bad = [c for c, ok in zip(columns, np.all(np.isfinite(values), axis=0)) if not ok]
     if bad:
         raise LogError(f"{table.topic} {', '.join(bad)}: NaN or infinite values in the window")
-    if band is not None and not 0.0 <= band[0] < band[1] <= rate / 2.0:
+    if band is not None and not 0.0 <= band[0] < band[1] <= rate / 2.0 * (1.0 + 1e-9):
         raise LogError(f"--band {band[0]:g} {band[1]:g}: must satisfy 0 <= LO < HI <= "
                        f"{rate / 2.0:g} Hz (half the sample rate)")
     configs = log.configs(near=table.topic)

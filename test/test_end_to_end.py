@@ -14,7 +14,8 @@ import sys
 
 import numpy as np
 import pytest
-from mcap_ros2.reader import read_ros2_messages
+from mcap.reader import make_reader
+from mcap_ros2.decoder import DecoderFactory
 from reference_lines import bearing_lines
 
 from rotor_bearing_sim.cli import spindle_demo, spindle_fft
@@ -102,8 +103,10 @@ def test_monitor_reports_the_outer_race_spall(demo):
 
 
 def _messages(out, topic):
-    return (m.ros_msg for m in read_ros2_messages(str(out / "spindle.mcap"), topics=[
-        f"/{topic.lstrip('/')}"]))
+    """The decoded messages of ``topic`` in the demo's log."""
+    with open(out / "spindle.mcap", "rb") as f:
+        reader = make_reader(f, decoder_factories=[DecoderFactory()])
+        return [m for *_, m in reader.iter_decoded_messages(topics=[f"/{topic.lstrip('/')}"])]
 
 
 def test_recording_holds_every_sample_and_the_statuses(demo):
@@ -117,7 +120,7 @@ def test_recording_holds_every_sample_and_the_statuses(demo):
     np.testing.assert_allclose(np.diff(t), 1.0 / rate, rtol=1e-6)
     names = {s.name for m in _messages(out, DIAGNOSTICS) for s in m.status}
     assert {"spindle_monitor: left", "spindle_monitor: right"} <= names
-    assert any(True for _ in _messages(out, MONITOR_INDICATORS))
+    assert _messages(out, MONITOR_INDICATORS)
 
 
 def test_offline_envelope_levels_are_the_node_s(demo, capsys):
@@ -139,8 +142,9 @@ def test_offline_envelope_levels_are_the_node_s(demo, capsys):
                 continue
             start = values["t"] - spindle_demo.WINDOW_S + 1.0 / rate
             res = fft(capsys, out / "spindle.mcap", "--envelope", "--column", sensor,
-                      "--band", repr(values["band_lo_hz"]), repr(values["band_hi_hz"]),
-                      "--start", repr(start), "--duration", str(spindle_demo.WINDOW_S))
+                      "--band", repr(float(values["band_lo_hz"])),
+                      repr(float(values["band_hi_hz"])), "--start", repr(float(start)),
+                      "--duration", str(spindle_demo.WINDOW_S))
             (offline,) = res["sensors"]
             assert offline["band_passed"]["kurtosis"] == pytest.approx(
                 values["band_kurtosis"], rel=1e-3)
