@@ -336,7 +336,7 @@ def plot_envelope(ax, f, S, freqs: "FaultFrequencies", *, name: str, unit: str =
         y = s[shown] * k
         ax.set_ylabel(f"{name}" + (f" ({u})" if u else ""))
         ax.set_ylim(0.0, float(y.max()) * 1.15 or 1.0)
-    ax.plot(f[shown], y, lw=0.7, color="0.1")
+    ax.plot(f[shown], y, lw=0.5, color="0.15")
     ax.set_xlim(0.0, f_max)
     ax.set_xlabel("envelope frequency (Hz)")
     ax.grid(True, lw=0.3, alpha=0.5)
