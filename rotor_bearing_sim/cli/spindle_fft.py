@@ -210,25 +210,17 @@ def main(argv=None) -> int:
         args = build_parser().parse_args(argv)
         _check_args(args)
         if args.envelope:
-            report = analyse_envelope(args)
-            for w in report.warnings:
-                print(f"{PROG}: warning: {w}", file=sys.stderr)
-            if args.plot:
-                write_envelope_plot(args, report)
-            if args.json:
-                common.print_json(report.as_dict())
-            else:
-                print_envelope(report.as_dict())
-            return 0
-        result = analyse(args)
+            result, plot, text = analyse_envelope(args), write_envelope_plot, print_envelope
+        else:
+            result, plot, text = analyse(args), write_plot, print_text
         for w in result.warnings:
             print(f"{PROG}: warning: {w}", file=sys.stderr)
         if args.plot:
-            write_plot(args, result)
+            plot(args, result)
         if args.json:
             common.print_json(result.as_dict())
         else:
-            print_text(result.as_dict())
+            text(result.as_dict())
         return 0
 
     return common.run(PROG, body, errors=(LogError,))
