@@ -85,5 +85,5 @@ def test_pip_install_finds_shipped_configurations(dists, kind, tmp_path):
     _run(venv / "bin" / "spindle_reproduce", "--only", "tables", "--out", "report",
          cwd=elsewhere)
     assert (elsewhere / "report" / "REPORT.md").is_file()
-    for name in ("package.xml", "launch/spindle_twin.launch.py"):
+    for name in ("package.xml", "launch/spindle_twin.launch.py", "config/foxglove_layout.json"):
         assert (venv / "share" / PACKAGE / name).is_file(), name
