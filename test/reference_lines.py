@@ -17,8 +17,8 @@ def contact_angle(bearing) -> float:
 
 
 def bearing_lines(bearing, speed_rpm: float, angle: float | None = None) -> dict[str, float]:
-    """f_s, f_c, f_o (BPFO), bpfi, bsf in Hz at contact angle ``angle`` (rad; default the free
-    angle α_o)."""
+    """f_s, f_c, f_o (BPFO), bpfi, bsf in Hz at the contact angle ``angle`` (rad; default the
+    free angle α_o)."""
     f_s = speed_rpm / 60.0
     angle = contact_angle(bearing) if angle is None else angle
     g = bearing.ball_diameter * math.cos(angle) / bearing.pitch_diameter

@@ -59,13 +59,15 @@ def highest_band_hz(freqs: FaultFrequencies, settings: Settings = Settings()) ->
 
 
 def analyse(x: ArrayLike, fs: float, freqs: FaultFrequencies,
-            settings: Settings = Settings(), kurtogram: Kurtogram | None = None) -> Analysis:
+            settings: Settings = Settings(), kurtogram: Kurtogram | None = None,
+            band: tuple[float, float] | None = None) -> Analysis:
     """Analyse ``x`` (N ≥ 256, any unit) sampled at ``fs`` Hz from a bearing of characteristic
     frequencies ``freqs``. The kurtogram's band must lie above the highest fault band and be
     at least as wide (so that the envelope holds every band and the band no line of them):
     ValueError if fs < 4 × that band (no such band below fs/2). ``kurtogram``: demodulate the
     band of this one (e.g. of an earlier window of the same sensor, at the same fs and
-    frequencies) instead of computing it."""
+    frequencies) instead of computing it; ``band`` (lo, hi) Hz: demodulate that band instead
+    (the kurtogram is still reported)."""
     a = as_signal(x, minimum=256)
     check_rate("fs", fs)
     top = highest_band_hz(freqs, settings)
@@ -77,7 +79,7 @@ def analyse(x: ArrayLike, fs: float, freqs: FaultFrequencies,
         nlevel = max(1, min(settings.nlevel, int(math.log2(a.size) - 7)))
         kurtogram = fast_kurtogram(white, fs, nlevel, min_bandwidth_hz=top,
                                    min_frequency_hz=top)
-    spectrum = envelope_spectrum(white, fs, band=kurtogram.band_hz)
+    spectrum = envelope_spectrum(white, fs, band=kurtogram.band_hz if band is None else band)
     levels = fault_levels(spectrum.f, spectrum.S, freqs, settings.tolerance, settings.harmonics)
     return Analysis(indicators(a), indicators(band_pass(a, fs, spectrum.band)), kurtogram,
                     spectrum, levels, assess(levels, settings.thresholds))
