@@ -12,14 +12,22 @@ or a change of rate restarts the windows, as does a change of a bearing's freque
 window would mix speeds).
 
 Cost: the Fast Kurtogram is most of an analysis, so each sensor's band is chosen anew every
-``band_updates`` updates, the sensors taking turns, and at once when its window restarts; in
-between the last band of that sensor is demodulated (``band_updates`` 1: the offline
-analysis, exactly). A window that received nothing new is not analysed again.
+``band_updates`` updates, the sensors taking turns, at once when its window restarts, and at
+once when the raw signal changed since the band was chosen (its RMS by more than a factor
+:data:`RECHOOSE_RMS_RATIO` or its kurtosis by more than :data:`RECHOOSE_KURTOSIS`: a new
+fault rings other resonances than the healthy machine); in between the last band of that
+sensor is demodulated (``band_updates`` 1: the offline analysis, exactly). A window that
+received nothing new is not analysed again.
+
+Transmission: a bearing's impacts reach the other bearings' housings through the shaft. A
+fault whose line is at least :data:`TRANSMITTED_DB` weaker on a bearing than on another one
+of the same fault frequencies is taken as transmitted: that bearing's status is at most WARN
+and says from where.
 """
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import NamedTuple, Sequence
 
 import numpy as np
@@ -27,6 +35,7 @@ import numpy as np
 from ..config import ConfigError
 from .analysis import Analysis, analyse, highest_band_hz
 from .assessment import ERROR, OK, WARN
+from .indicators import Indicators, indicators
 from .kurtogram import Kurtogram
 from .monitor_config import BearingInput, MonitorConfig, bearings_from_spindle_config
 
@@ -46,6 +55,13 @@ _JUMP = 0.5
 _UNEVEN = 0.01
 #: the automatic top of the published envelope spectrum, × the highest fault band
 _SPECTRUM_TOP = 1.2
+#: a change of the raw signal since a sensor's band was chosen that chooses it anew: RMS by
+#: more than this factor either way, or kurtosis by more than this (absolute)
+RECHOOSE_RMS_RATIO = 2.0
+RECHOOSE_KURTOSIS = 1.0
+#: a fault line this much (dB) weaker on a bearing than on another with the same fault
+#: frequencies is taken as transmitted from that one
+TRANSMITTED_DB = 6.0
 
 
 class Problem(NamedTuple):
@@ -155,6 +171,7 @@ class Monitor:
         self._config_problem: Problem | None = None
         self._windows: dict[str, SampleWindow] = {}
         self._kurtograms: dict[str, Kurtogram] = {}
+        self._chosen_on: dict[str, Indicators] = {}  # the raw signal when the band was chosen
         self._results: dict[str, tuple[int, SensorResult]] = {}  # by the window's `pushed`
         self._phase: dict[str, int] = {}
         self._fs: float | None = None
@@ -210,6 +227,7 @@ class Monitor:
         if sensor in self._windows:
             self._windows[sensor].clear()
         self._kurtograms.pop(sensor, None)
+        self._chosen_on.pop(sensor, None)
         self._results.pop(sensor, None)
 
     def _restart_all(self) -> None:
@@ -313,6 +331,7 @@ class Monitor:
             if b.freqs is None:
                 problems.append(Problem(f"frequencies:{b.name}", b.problem))
             statuses.append(_status(b, mine, problems, stale))
+        statuses = _transmitted(statuses, {b.name: b for b in self._bearings})
         return Update(tuple(sensors), tuple(statuses), *self._spectra(sensors))
 
     def _sensor(self, name: str, bearing: BearingInput, stale: str) -> SensorResult:
@@ -344,12 +363,20 @@ class Monitor:
                 f"non-finite:{name}", f"{name}: {bad} samples NaN or infinite in the last "
                 f"{self.config.window_s:g} s"),))
         due = (self._updates + self._phase[name]) % self.config.band_updates == 0
+        before = self._chosen_on.get(name)
+        if not due and before is not None:
+            now = indicators(x)
+            due = (not 1.0 / RECHOOSE_RMS_RATIO <= now.rms / max(before.rms, 1e-300)
+                   <= RECHOOSE_RMS_RATIO
+                   or abs(now.kurtosis - before.kurtosis) > RECHOOSE_KURTOSIS)
+        kurtogram = None if due else self._kurtograms.get(name)
         try:
-            analysis = analyse(x, self._fs, bearing.freqs, self.config.settings,
-                               None if due else self._kurtograms.get(name))
+            analysis = analyse(x, self._fs, bearing.freqs, self.config.settings, kurtogram)
         except ValueError as e:
             return SensorResult(name, bearing.name, problems=(Problem(f"analysis:{name}",
                                                                       f"{name}: {e}"),))
+        if kurtogram is None:
+            self._chosen_on[name] = analysis.raw
         self._kurtograms[name] = analysis.kurtogram
         return SensorResult(name, bearing.name, analysis, window.t_end)
 
@@ -402,3 +429,28 @@ def _status(bearing: BearingInput, sensors: list[SensorResult], problems: list[P
         texts.append(stale or next((r.waiting for r in sensors if r.waiting), "no assessment yet"))
     return BearingStatus(bearing.name, level, f"{bearing.name}: " + "; ".join(texts), values,
                          tuple(problems))
+
+
+def _transmitted(statuses: list[BearingStatus], bearings: dict[str, BearingInput]
+                 ) -> list[BearingStatus]:
+    """The statuses with a fault seen :data:`TRANSMITTED_DB` weaker than on another bearing of
+    the same fault frequencies capped at WARN, its message naming the source."""
+    out = []
+    for st in statuses:
+        fault = st.values.get("fault")
+        if st.level not in (WARN, ERROR) or not fault or st.problems:
+            out.append(st)
+            continue
+        mine = float(st.values[f"{fault}_db"])
+        sources = [(float(o.values[f"{fault}_db"]), o.name) for o in statuses
+                   if o.name != st.name and f"{fault}_db" in o.values
+                   and bearings[o.name].freqs == bearings[st.name].freqs
+                   and float(o.values[f"{fault}_db"]) >= mine + TRANSMITTED_DB]
+        if not sources:
+            out.append(st)
+            continue
+        level_db, source = max(sources)
+        out.append(replace(st, level=WARN, message=(
+            f"{st.message}, {level_db - mine:.0f} dB below {source}: likely transmitted from "
+            f"{source}"), values={**st.values, "transmitted_from": source}))
+    return out

@@ -43,7 +43,8 @@ PARAMETERS: tuple[ParamSpec, ...] = (
               0.0, 3600.0, low_open=True),
     ParamSpec("band_updates", int, 8, "", "each sensor's demodulation band is chosen anew by "
               "the Fast Kurtogram every this many updates (the sensors take turns: with 4, "
-              "one every other update) and whenever its window restarts; 1 = every update, "
+              "one every other update), whenever its window restarts and when the raw signal "
+              "changes (RMS ×2, kurtosis ±1); 1 = every update, "
               "as the offline analysis does", 1, 10000),
     ParamSpec("warn_db", float, _DEFAULTS.thresholds.warn_db, "dB", "a fault band this far "
               "above the local floor of the envelope spectrum is a warning", 0.0, 1000.0,
