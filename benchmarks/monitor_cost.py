@@ -30,15 +30,12 @@ import numpy as np  # noqa: E402
 from diagnostic_msgs.msg import DiagnosticArray  # noqa: E402
 from node_cost import Twin, cpu_seconds  # noqa: E402
 from rclpy.qos import DurabilityPolicy, QoSProfile  # noqa: E402
-from std_msgs.msg import String  # noqa: E402
 
 from rotor_bearing_sim import interface  # noqa: E402
 from rotor_bearing_sim.config import config_from_yaml, frequencies_from_yaml, to_yaml  # noqa
-from rotor_bearing_sim.model import Rotor  # noqa: E402
 from rotor_bearing_sim.monitoring import FaultFrequencies, analyse  # noqa: E402
 
 TARGET_CPU = 10.0  # % of a core
-RELAY = "monitor_cost/spindle_config"
 LATCHED = QoSProfile(depth=1, durability=DurabilityPolicy.TRANSIENT_LOCAL)
 BIN = Path(sys.executable).parent
 
@@ -56,32 +53,23 @@ def library(repeats: int = 5) -> None:
               f"{1e3 * (time.perf_counter() - begin) / repeats:.1f} ms per sensor")
 
 
-def relay(twin: Twin) -> list[tuple[float, int]]:
-    """On the twin's probe node: spindle_config relayed onto RELAY with its characteristic
-    frequencies; the monitor's statuses as they come (monotonic time, level)."""
+def statuses(twin: Twin) -> list[tuple[float, int]]:
+    """On the twin's probe node: the monitor's statuses as they come (monotonic time,
+    level)."""
     levels: list[tuple[float, int]] = []
-    pub = twin.node.create_publisher(String, RELAY, LATCHED)
-
-    def on_config(msg: String) -> None:
-        text = msg.data
-        if not frequencies_from_yaml(text):
-            cfg = config_from_yaml(text)
-            text = to_yaml(cfg, frequencies=Rotor(cfg).operating_frequencies(cfg.speed_rpm))
-        pub.publish(String(data=text))
 
     def on_diagnostics(msg: DiagnosticArray) -> None:
         levels.extend((time.monotonic(), s.level if isinstance(s.level, int) else s.level[0])
                       for s in msg.status if s.name.startswith("spindle_monitor: "))
-    twin.node.create_subscription(String, interface.CONFIG, on_config, LATCHED)
     twin.node.create_subscription(DiagnosticArray, interface.DIAGNOSTICS, on_diagnostics, 50)
     return levels
 
 
 def node(seconds: float, params: list[str]) -> None:
     twin = Twin("real_time_factor:=1.0")
-    levels = relay(twin)
+    levels = statuses(twin)
     monitor = subprocess.Popen(
-        [str(BIN / "spindle_monitor"), "--ros-args", "-p", f"config_topic:={RELAY}",
+        [str(BIN / "spindle_monitor"), "--ros-args",
          *(a for p in params for a in ("-p", p))],
         stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     try:

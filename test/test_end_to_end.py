@@ -4,7 +4,7 @@ left bearing through the twin's parameter service; the monitor's status changes 
 spindle_fft on the log — the unbalance line before the fault, the spall's ball pass in K^cg
 after it, and the offline envelope analysis giving the node's fault levels.
 
-The default spindle at the demo's 6000 rpm, 10 s simulated, the spall set at 4 s.
+The default spindle at its 1000 rpm, 10 s simulated, the spall set at 4 s.
 """
 import json
 import math
@@ -36,7 +36,7 @@ from rotor_bearing_sim.monitoring.monitor import INDICATOR_COLUMNS
 DURATION = 10.0
 FAULT_AT = 4.0
 SETTLE = 0.5  # s of start-up transient left out of the spectra
-RPM = spindle_demo.SPEED_RPM
+RPM = load_config().speed_rpm
 #: the monitor reports a fault within its window and two updates (the issue's latency), plus
 #: the slack of a loaded machine
 LATENCY_S = spindle_demo.WINDOW_S + 2 * spindle_demo.UPDATE_S + 2.0
@@ -184,7 +184,8 @@ def test_unbalance_line_before_the_fault(demo, capsys):
 
 def test_spall_puts_the_ball_pass_into_the_vertical_stiffness(demo, capsys):
     """K_22 (vertical, stiffness/samples): no line at f_o while healthy (every ball
-    preloaded); with the spall in the load zone f_o is its largest line."""
+    preloaded); with the spall in the load zone f_o is among its three largest lines (the
+    demo's 1 % cage slip spreads them and the harmonics)."""
     out, _ = demo
     f_o = bearing_lines(load_config().bearings[0], RPM)["f_o"]
     healthy = fft(capsys, out / "spindle.mcap", "--element", "2,2", "--start", str(SETTLE),
@@ -192,6 +193,6 @@ def test_spall_puts_the_ball_pass_into_the_vertical_stiffness(demo, capsys):
     assert "f_o" not in {p["label"] for p in healthy["peaks"]}, healthy["peaks"]
     faulty = fft(capsys, out / "spindle.mcap", "--element", "2,2", "--start",
                  str(FAULT_AT + 1.0))
-    top = faulty["peaks"][0]
-    assert top["label"] == "f_o", faulty["peaks"][:3]
-    assert top["frequency_hz"] == pytest.approx(f_o, rel=0.01)
+    lines = [p for p in faulty["peaks"][:3] if p["label"] == "f_o"]  # slip spreads them
+    assert lines, faulty["peaks"][:3]
+    assert lines[0]["frequency_hz"] == pytest.approx(f_o, rel=0.01)

@@ -20,15 +20,12 @@ from ros_harness import LATCHED, Nodes, Probe, stop_node, wait_until
 from std_msgs.msg import Float64MultiArray, String
 
 from rotor_bearing_sim import interface
-from rotor_bearing_sim.config import config_from_yaml, frequencies_from_yaml, to_yaml
-from rotor_bearing_sim.model import Rotor
 
 WINDOW_S, UPDATE_S = 2.0, 1.0
 #: the issue's latency, and what DDS delivery and a shared machine's scheduling add to it
 LATENCY_S, SLACK_S = WINDOW_S + 2 * UPDATE_S, 1.5
 #: the twin's start: longer with a cold compiled-kernel cache (a changed kernel) on a busy machine
 STARTUP_S = 180.0
-RELAY = "monitor_test/spindle_config"
 FAULTY = ("WARN", "ERROR")
 CWRU = Path(__file__).resolve().parents[2] / "shared" / "data" / "cwru"
 if not CWRU.is_dir():
@@ -37,26 +34,15 @@ if not CWRU.is_dir():
 CWRU_ORDERS = {"ftf": 0.39828, "bpfo": 3.5848, "bpfi": 5.4152, "bsf": 2.357}
 
 
-def with_frequencies(text: str) -> str:
-    """A spindle_config text with its characteristic frequencies (computed from the
-    configuration if the twin did not put them in)."""
-    if frequencies_from_yaml(text):
-        return text
-    cfg = config_from_yaml(text)
-    return to_yaml(cfg, frequencies=Rotor(cfg).operating_frequencies(cfg.speed_rpm))
-
-
 class Session:
-    """The probe: the monitor's statuses as they come, the twin's configuration relayed with
-    its frequencies, and calls of a node's parameter service."""
+    """The probe: the monitor's statuses as they come, the cutting-force publisher, and calls
+    of a node's parameter service."""
 
     def __init__(self, probe: Probe):
         self.probe = probe
         self._lock = threading.Lock()
         self.statuses: list[tuple[float, str, str, str, dict]] = []  # time, bearing, ...
         probe.node.create_subscription(DiagnosticArray, interface.DIAGNOSTICS, self._on_diag, 50)
-        self._relay = probe.publisher(String, RELAY, LATCHED)
-        probe.node.create_subscription(String, interface.CONFIG, self._on_config, LATCHED)
         self.wrench = probe.publisher(Wrench, interface.CUTTING_FORCE)
 
     def _on_diag(self, msg: DiagnosticArray) -> None:
@@ -68,9 +54,6 @@ class Session:
                         s.level, "little") if isinstance(s.level, bytes) else s.level]
                     self.statuses.append((now, s.name.rpartition(": ")[2], level, s.message,
                                           {kv.key: kv.value for kv in s.values}))
-
-    def _on_config(self, msg: String) -> None:
-        self._relay.publish(String(data=with_frequencies(msg.data)))
 
     def since(self, start: float, bearing: str | None = None) -> list[tuple]:
         with self._lock:
@@ -120,9 +103,9 @@ def test_a_replayed_faulty_run_gives_the_same_statuses(tmp_path):
         twin = nodes.start("spindle_sim", "-p", "bearings.left.faults.ball.depth:=2e-5",
                            log=tmp_path / "twin.log")
         recorder = nodes.start("mcap_recorder", "-p", f"output:={bag}", "-p",
-                               f"topics:=['{interface.ACCELEROMETERS}', '{RELAY}']",
+                               f"topics:=['{interface.ACCELEROMETERS}', '{interface.CONFIG}']",
                                log=tmp_path / "recorder.log")
-        live = nodes.start("spindle_monitor", *monitor_args("-p", f"config_topic:={RELAY}"),
+        live = nodes.start("spindle_monitor", *monitor_args(),
                            log=tmp_path / "live.log")
         start = time.monotonic()
         session.wait_for("left", lambda s: s[2] != "STALE", "a live assessment", start,
@@ -133,7 +116,7 @@ def test_a_replayed_faulty_run_gives_the_same_statuses(tmp_path):
             assert stop_node(proc) == 0
         live_statuses = [s for s in session.since(start) if s[2] != "STALE"]
         replay_start = time.monotonic()
-        nodes.start("spindle_monitor", *monitor_args("-p", f"config_topic:={RELAY}"),
+        nodes.start("spindle_monitor", *monitor_args(),
                     log=tmp_path / "replay.log")
         player = nodes.start("mcap_player", "-p", f"input:={bag}", log=tmp_path / "player.log")
         assert player.wait(timeout=60.0) == 0

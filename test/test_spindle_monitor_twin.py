@@ -16,7 +16,6 @@ from geometry_msgs.msg import Wrench
 from ros_harness import Nodes, Probe, wait_until
 from test_spindle_monitor import (
     LATENCY_S,
-    RELAY,
     SLACK_S,
     STARTUP_S,
     UPDATE_S,
@@ -29,14 +28,13 @@ from test_spindle_monitor import (
 
 @pytest.fixture(scope="module")
 def twin(tmp_path_factory):
-    """The twin at 1000 rpm and the monitor (reading the relayed configuration), running
-    through the module's tests in order."""
+    """The twin at 1000 rpm and the monitor, running through the module's tests in order."""
     logs = tmp_path_factory.mktemp("monitor")
     probe, nodes = Probe(), Nodes()
     session = Session(probe)
     try:
         nodes.start("spindle_sim", log=logs / "twin.log")
-        nodes.start("spindle_monitor", *monitor_args("-p", f"config_topic:={RELAY}"),
+        nodes.start("spindle_monitor", *monitor_args(),
                     log=logs / "monitor.log")
         yield session
     finally:

@@ -1,6 +1,6 @@
 """``spindle_demo``: the main job of ``make demo``: the twin, its condition monitor and the
-recorder on the embedded default at ``--speed-rpm`` (6000), a bearing fault injected while
-they run.
+recorder on the embedded default (1000 rpm, or ``--speed-rpm``), a bearing fault injected
+while they run.
 
 Starts ``mcap_recorder``, ``spindle_monitor`` and ``spindle_sim`` (as ``ros2 run`` would, each
 its own process) for a bounded simulated time. The twin runs healthy until ``--fault-at``
@@ -64,9 +64,10 @@ UPDATE_S = 1.0
 FAULT_BEARING = "left"
 FAULT = {"depth": 2.0e-5, "width": 1.0e-3, "position_deg": 270.0}
 LEVELS = {0: "OK", 1: "WARN", 2: "ERROR", 3: "STALE"}
-#: rpm the demo runs at: at the configuration's 1000 rpm the spall's BPFO line stands some
-#: 17 dB above the floor of a 2-s window (229 impacts, WARN); at 6000 rpm over 20 dB (ERROR)
-SPEED_RPM = 6000.0
+#: cage slip of every bearing (fraction): real bearings slip 1-2 %, so that their impacts are
+#: not strictly periodic; the monitor's cepstral pre-whitening removes strictly periodic
+#: components (the healthy bearing's varying-compliance comb at BPFO among them)
+CAGE_SLIP = 0.01
 
 
 class NodeFailure(RuntimeError):
@@ -81,10 +82,12 @@ def build_parser() -> common.Parser:
                             "from the log.")
     p.add_argument("--duration", type=common.positive_float, default=10.0, metavar="S",
                    help="simulated seconds (default 10)")
-    p.add_argument("--speed-rpm", type=common.finite_float, default=SPEED_RPM, metavar="RPM",
-                   help=f"spindle speed (default {SPEED_RPM:g}, a grinding speed at which the "
-                   "spall stands well above the monitor's error threshold; replaces "
-                   "-p speed_rpm)")
+    p.add_argument("--speed-rpm", type=common.finite_float, metavar="RPM",
+                   help="spindle speed (default: the configuration's; replaces -p speed_rpm)")
+    p.add_argument("--cage-slip", type=common.finite_float, default=CAGE_SLIP, metavar="F",
+                   help=f"cage slip of every bearing, the standard deviation of its cage speed "
+                   f"as a fraction (default {CAGE_SLIP:g}, as in real bearings: the impacts are "
+                   "not strictly periodic; replaces -p bearings.<name>.faults.cage_slip)")
     p.add_argument("--fault-at", type=common.finite_float, metavar="S",
                    help=f"simulated s at which the spall is set (default 40 %% of the "
                    f"duration; at least {WINDOW_S + 0.5:g} s of healthy run and "
@@ -150,12 +153,16 @@ def _request_stop(_signum, _frame) -> None:
 
 def _configure(args) -> SpindleConfig:
     cfg = common.config_from_args(args)
-    for option, name, value in (("--real-time-factor", "real_time_factor", args.real_time_factor),
-                                ("--speed-rpm", "speed_rpm", args.speed_rpm)):
+    settings = [("--real-time-factor", {"real_time_factor": args.real_time_factor}),
+                ("--cage-slip", {f"bearings.{b.name}.faults.cage_slip": args.cage_slip
+                                 for b in cfg.bearings})]
+    if args.speed_rpm is not None:
+        settings.append(("--speed-rpm", {"speed_rpm": args.speed_rpm}))
+    for option, values in settings:
         try:
-            cfg = cfg.with_parameters(**{name: value})
+            cfg = cfg.with_parameters(**values)
         except ConfigError as e:
-            raise common.UsageError(f"{option} {value:g}: {e}") from None
+            raise common.UsageError(f"{option} {next(iter(values.values())):g}: {e}") from None
     # the log's arrays (float64): pose, acceleration, bearing loads, every n-th K^cg
     columns = (len(POSE_COLUMNS.split(",")) + len(ACCELERATION_COLUMNS.split(","))
                + 1 + 5 * len(cfg.bearings) + 1 + len(cfg.sensors)
