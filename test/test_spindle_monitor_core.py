@@ -42,6 +42,7 @@ class Stream:
         self.monitor, self.fs, self.n, self.now = monitor, fs, 0, 100.0
         self.rng = np.random.default_rng(seed)
         self.faulty: str | None = None
+        self.echo: tuple[str, float] | None = None  # (sensor, gain): the impulses seen there too
         self.rate = FREQS["bpfo"]
         self._impulses = np.cumsum(1.0 + 0.01 * self.rng.standard_normal(20000))
 
@@ -54,8 +55,10 @@ class Stream:
             for t0 in times[(times > t[0] - ring) & (times < t[-1])]:
                 tau = t - t0
                 on = (tau >= 0.0) & (tau < ring)
-                x[on, SENSORS.index(self.faulty)] += 20.0 * np.exp(
-                    -0.05 * wd * tau[on]) * np.sin(wd * tau[on])
+                ringing = 20.0 * np.exp(-0.05 * wd * tau[on]) * np.sin(wd * tau[on])
+                x[on, SENSORS.index(self.faulty)] += ringing
+                if self.echo is not None:
+                    x[on, SENSORS.index(self.echo[0])] += self.echo[1] * ringing
         return np.column_stack((t, x))
 
     def block(self, columns=("t", *SENSORS), rows=None, advance: bool = True) -> None:
@@ -107,6 +110,41 @@ def test_outer_race_impulses_are_an_error_of_that_bearing():
     assert update.spectra.shape == (update.frequency_hz.size, 4)
     top = 1.2 * (3 * FREQS["bpfi"] + FREQS["f_s"])
     assert update.frequency_hz[-1] <= top < update.frequency_hz[-1] + 2 * FS / (2 * FS)
+
+
+def test_a_fault_much_weaker_on_the_other_bearing_is_taken_as_transmitted():
+    """The left bearing's impulses also on right_x at a quarter of the amplitude (about −12 dB
+    of envelope power): left ERROR; right at most WARN, naming left as the source."""
+    monitor, stream = started()
+    stream.faulty, stream.echo = "left_y", ("right_x", 0.25)
+    stream.seconds(2.5)
+    left, right = monitor.update(stream.now).statuses
+    assert left.level == "ERROR", left.message
+    assert float(right.values["bpfo_db"]) >= monitor.config.settings.thresholds.warn_db
+    assert right.level == "WARN" and "likely transmitted from left" in right.message
+    assert right.values["transmitted_from"] == "left"
+
+
+def test_a_changed_signal_gets_a_new_band_at_once(monkeypatch):
+    """With the periodic re-choice far away (band_updates 1000), a fault starting after the
+    band was chosen on the healthy signal still gets its own band at the next update (the
+    raw RMS and kurtosis changed): ERROR within one window."""
+    calls = []
+    original = analysis.fast_kurtogram
+    monkeypatch.setattr(analysis, "fast_kurtogram",
+                        lambda *a, **k: calls.append(1) or original(*a, **k))
+    monitor, stream = started(band_updates=1000)
+    stream.seconds(2.0)
+    stream.update()
+    stream.seconds(1.0)
+    stream.update()
+    healthy = len(calls)
+    assert healthy == 4  # each sensor's first band, none again while nothing changes
+    stream.faulty = "left_y"
+    stream.seconds(2.0)
+    left, right = monitor.update(stream.now).statuses
+    assert left.level == "ERROR", left.message
+    assert len(calls) == healthy + 1  # left_y only
 
 
 def test_no_spindle_config_is_a_warning_naming_it():

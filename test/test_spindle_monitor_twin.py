@@ -3,10 +3,12 @@ every bearing; an outer-race, a ball and an inner-race spall set through the twi
 service → the monitor names that fault of that bearing within window + 2 update periods, and
 OK again as long after the spall is removed. The bands follow a speed change.
 
-The fault levels reached come from the twin and the library (printed with -s); the test asks
-for WARN or ERROR naming the fault: in a 2 s window at the default speed the twin's 20 µm
-spall lies near the ERROR threshold (20 dB), mostly below it. Its own module, so that its twin
-and monitor are gone before the other monitor tests start."""
+Every bearing has 1 % cage slip, as real bearings (without it the impacts are strictly
+periodic and the monitor's pre-whitening takes most of them away). A race spall must be an
+ERROR naming it; the ball spall, whose impacts are modulated by the load zone at f_c and
+spread over sidebands, a WARN or ERROR naming the ball (its 2×BSF line stands some 15-25 dB
+above the floor in a 2-s window). The levels reached are printed with -s. Its own module, so
+that its twin and monitor are gone before the other monitor tests start."""
 from __future__ import annotations
 
 import time
@@ -33,7 +35,8 @@ def twin(tmp_path_factory):
     probe, nodes = Probe(), Nodes()
     session = Session(probe)
     try:
-        nodes.start("spindle_sim", log=logs / "twin.log")
+        nodes.start("spindle_sim", "-p", "bearings.left.faults.cage_slip:=0.01", "-p",
+                    "bearings.right.faults.cage_slip:=0.01", log=logs / "twin.log")
         nodes.start("spindle_monitor", *monitor_args(),
                     log=logs / "monitor.log")
         yield session
@@ -53,13 +56,14 @@ def test_healthy_twin_is_ok_for_every_bearing(twin):
     assert not [s for s in twin.since(start) if s[2] == "ERROR"]
 
 
-def inject(twin, bearing: str, part: str, name: str, **fault) -> None:
-    """Set a spall on the running twin: the monitor names it within the latency; removed,
-    OK again within the same."""
+def inject(twin, bearing: str, part: str, name: str, levels=("ERROR",), **fault) -> None:
+    """Set a spall on the running twin: the monitor names it at one of ``levels`` within the
+    latency; removed, OK again within the same."""
     params = {f"bearings.{bearing}.faults.{part}.{k}": v for k, v in fault.items()}
     start = time.monotonic()
     twin.set_parameters("spindle_sim", **params)
-    found = twin.wait_for(bearing, naming(name), name, start, timeout=30.0)
+    found = twin.wait_for(bearing, lambda s: s[2] in levels and naming(name)(s), name, start,
+                          timeout=30.0)
     latency = found[0] - start
     wait_until(lambda: time.monotonic() > found[0] + 3 * UPDATE_S, "three more updates")
     faulty = [f"{s[2]} {s[3]}" for s in twin.since(start, bearing)]
@@ -78,7 +82,7 @@ def test_outer_race_spall_in_the_load_zone(twin):
 
 
 def test_ball_spall(twin):
-    inject(twin, "left", "ball", "ball", depth=2e-5, width=1e-3)
+    inject(twin, "left", "ball", "ball", ("WARN", "ERROR"), depth=2e-5, width=1e-3)
 
 
 def test_inner_race_spall_under_a_radial_cutting_force(twin):

@@ -20,9 +20,12 @@ sensor is demodulated (``band_updates`` 1: the offline analysis, exactly). A win
 received nothing new is not analysed again.
 
 Transmission: a bearing's impacts reach the other bearings' housings through the shaft. A
-fault whose line is at least :data:`TRANSMITTED_DB` weaker on a bearing than on another one
-of the same fault frequencies is taken as transmitted: that bearing's status is at most WARN
-and says from where.
+fault seen on a bearing whose vibration in the demodulated band (the RMS of the band-passed
+signal of the deciding sensor, not the fault's level above the floor: a transmitted copy is
+as clear as the source, only weaker) is at least :data:`TRANSMITTED_DB` below that of another
+bearing of the same fault frequencies showing the same fault is taken as transmitted: that
+bearing's status is at most WARN and says from where. The sensors are assumed of one kind and
+mounting, so that their levels compare.
 """
 from __future__ import annotations
 
@@ -59,8 +62,8 @@ _SPECTRUM_TOP = 1.2
 #: more than this factor either way, or kurtosis by more than this (absolute)
 RECHOOSE_RMS_RATIO = 2.0
 RECHOOSE_KURTOSIS = 1.0
-#: a fault line this much (dB) weaker on a bearing than on another with the same fault
-#: frequencies is taken as transmitted from that one
+#: a fault seen with a band-passed vibration this much (dB) below that of another bearing with
+#: the same fault frequencies and fault is taken as transmitted from that one
 TRANSMITTED_DB = 6.0
 
 
@@ -418,6 +421,7 @@ def _status(bearing: BearingInput, sensors: list[SensorResult], problems: list[P
                   "band_lo_hz": f"{a.band_hz[0]:.1f}", "band_hi_hz": f"{a.band_hz[1]:.1f}",
                   "kurtosis": f"{a.band_passed.kurtosis:.3f}",
                   "raw_kurtosis": f"{a.raw.kurtosis:.3f}"}
+        values["band_rms_db"] = f"{_db(a.band_passed.rms):.2f}"
         if bearing.freqs is not None:
             values["speed_rpm"] = f"{60.0 * bearing.freqs.f_s:g}"
         if problems and _RANK[level] < _RANK[WARN]:
@@ -431,26 +435,33 @@ def _status(bearing: BearingInput, sensors: list[SensorResult], problems: list[P
                          tuple(problems))
 
 
+def _db(rms: float) -> float:
+    """``rms`` in dB re 1 unit of x (-inf for 0)."""
+    return 20.0 * math.log10(rms) if rms > 0.0 else -math.inf
+
+
 def _transmitted(statuses: list[BearingStatus], bearings: dict[str, BearingInput]
                  ) -> list[BearingStatus]:
     """The statuses with a fault seen :data:`TRANSMITTED_DB` weaker than on another bearing of
-    the same fault frequencies capped at WARN, its message naming the source."""
+    the same fault frequencies showing the same fault capped at WARN, the message naming the
+    source."""
     out = []
+    key = "band_rms_db"
     for st in statuses:
         fault = st.values.get("fault")
         if st.level not in (WARN, ERROR) or not fault or st.problems:
             out.append(st)
             continue
-        mine = float(st.values[f"{fault}_db"])
-        sources = [(float(o.values[f"{fault}_db"]), o.name) for o in statuses
-                   if o.name != st.name and f"{fault}_db" in o.values
+        mine = float(st.values[key])
+        sources = [(float(o.values[key]), o.name) for o in statuses
+                   if o.name != st.name and o.values.get("fault") == fault
                    and bearings[o.name].freqs == bearings[st.name].freqs
-                   and float(o.values[f"{fault}_db"]) >= mine + TRANSMITTED_DB]
+                   and float(o.values[key]) >= mine + TRANSMITTED_DB]
         if not sources:
             out.append(st)
             continue
-        level_db, source = max(sources)
+        line_db, source = max(sources)
         out.append(replace(st, level=WARN, message=(
-            f"{st.message}, {level_db - mine:.0f} dB below {source}: likely transmitted from "
-            f"{source}"), values={**st.values, "transmitted_from": source}))
+            f"{st.message}, {line_db - mine:.0f} dB weaker than at {source}: likely "
+            f"transmitted from {source}"), values={**st.values, "transmitted_from": source}))
     return out
