@@ -1,6 +1,7 @@
 """rotor_bearing_sim.monitoring on the twin: a healthy spindle's bearing loads (the nonlinear
 model; their ball-pass comb from the varying compliance is deterministic, not a fault) plus
-sensor noise raise no warning at three speeds."""
+sensor noise raise no warning at three speeds; its housing accelerometers with cage slip and
+noise over 20 seeds warn at most once."""
 import numpy as np
 import pytest
 
@@ -26,3 +27,26 @@ def test_healthy_twin_raises_no_warning(speed_rpm):
             result = analyse(x, fs, freqs)
             assert result.assessment.status == "OK", (bearing.name, direction,
                                                       result.assessment.reason)
+
+
+def test_healthy_twin_with_slip_and_noise_over_20_seeds_warns_at_most_once():
+    """The default spindle at 1000 rpm with gravity, 1 % cage slip and the housing
+    accelerometers' noise, 2-s records (the monitor's window) of 20 seeds: every sensor
+    analysed with the default settings, at most one WARN and no ERROR over all of them."""
+    statuses = []
+    for seed in range(20):
+        cfg = load_config(None, [f"faults.seed:={seed}", "bearings.left.faults.cage_slip:=0.01",
+                                 "bearings.right.faults.cage_slip:=0.01"])
+        fs = cfg.simulation.sample_rate
+        sim = Simulator(cfg)
+        sim.run(int(0.2 * fs))  # past the start-up transient
+        readings = sim.run(int(2.0 * fs)).accelerometers
+        freqs = sim.rotor.operating_frequencies(cfg.speed_rpm)
+        for j, sensor in enumerate(cfg.sensors):
+            f = freqs[sensor.bearing]
+            result = analyse(readings[:, j], fs, FaultFrequencies(
+                f["f_s"], f["f_c"], f["bpfo"], f["bpfi"], f["bsf"]))
+            statuses.append((seed, sensor.name, result.assessment.status,
+                             result.assessment.reason))
+    alarms = [s for s in statuses if s[2] != "OK"]
+    assert len(alarms) <= 1 and not [s for s in alarms if s[2] == "ERROR"], alarms
