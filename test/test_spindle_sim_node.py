@@ -559,8 +559,10 @@ def test_pause_reset_and_recovery_from_divergence():
 
 # --- console script ---------------------------------------------------------------------------
 def test_rows_follow_the_sample_rate_in_real_time(procs):
-    """At real-time factor 1, the rows published over 10 s of wall time are sample rate × 10 s
-    within 10 ms of samples (the receive times' jitter; a tick's rows follow its wall time)."""
+    """At real-time factor 1, the rows published over 10 s of wall time come at the sample
+    rate (a line through rows received against receive time: within 0.2 %), and their total
+    is sample rate × the time between the first and last message within 30 ms of samples (the
+    delivery jitter of a message; a tick's rows follow its wall time)."""
     with Graph() as g:
         procs.append(start_twin())
         wait_until(lambda: g.count(topics.POSE) > 0, "the twin's first message")
@@ -572,7 +574,12 @@ def test_rows_follow_the_sample_rate_in_real_time(procs):
     i0 = int(np.searchsorted(recv, recv[0] + 0.5))  # past start-up
     blocks = [unpack(m)[2] for _, m in msgs]
     rows = sum(b.shape[0] for b in blocks[i0 + 1:])
-    assert abs(rows - FS * (recv[-1] - recv[i0])) <= 0.01 * FS
+    # the rows received against their receive times: the slope is the achieved sample rate
+    # (a least-squares line averages out the delivery jitter of single messages)
+    cumulative = np.cumsum([b.shape[0] for b in blocks[i0:]])
+    slope = np.polyfit(recv[i0:], cumulative, 1)[0]
+    assert slope == pytest.approx(FS, rel=0.002)
+    assert abs(rows - FS * (recv[-1] - recv[i0])) <= 0.03 * FS  # 30 ms of delivery jitter
     assert blocks[-1][-1, 0] - blocks[i0][-1, 0] == pytest.approx(rows / FS, abs=1e-9)
 
 
