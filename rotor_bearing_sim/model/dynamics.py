@@ -69,7 +69,9 @@ H_OMEGA2 = 2  # ω_h² = k_h/m_h, 1/s²
 H_2ZW = 3  # 2 ζ_h ω_h = c_h/m_h, 1/s
 H_INV_MASS = 4  # 1/m_h, 1/kg
 H_F0 = 5  # F^b_d(0), the preload reaction subtracted, N
-H_N = 6
+H_STEP = 6  # 4 entries: the RK4 step's state matrix Φ (row-major), see housing_step
+H_FORCING = 10  # 8 entries: the RK4 step's weights (x, v) of the stage forcings 1…4, s², s
+H_N = 18
 
 STATUS_OK = 0
 STATUS_NONFINITE = 1
@@ -244,25 +246,40 @@ def _matrices_at(q, trig, sv, params, rings, offsets, tmat, work, kout, dout):
                     dout[i, k] = 0.0
 
 
+def housing_step(omega2: float, two_zeta_omega: float, inv_mass: float, h: float
+                 ) -> tuple[np.ndarray, np.ndarray]:
+    """One classical RK4 step of h s of a housing resonator y = (x_h, ẋ_h), ẏ = A y + B f,
+    A = [[0, 1], [−ω_h², −2ζ_h ω_h]], B = [0, 1/m_h], f the load of each stage less F^b_d(0),
+    written out: y ← Φ y + Σ_k Γ_k f_k with Φ = Σ_{i≤4} (hA)^i/i! and (stage times t, t + h/2,
+    t + h/2, t + h)
+
+        Γ_1 = h/6 (I + hA + (hA)²/2 + (hA)³/4) B,   Γ_2 = h/6 (2I + hA + (hA)²/2) B,
+        Γ_3 = h/6 (2I + hA) B,                      Γ_4 = h/6 B,
+
+    the same RK4 as the rotor's stages, linear in y and f: no stage states. Returns Φ (2×2)
+    and Γ (4×2: rows Γ_k)."""
+    a = np.array([[0.0, 1.0], [-omega2, -two_zeta_omega]]) * h
+    eye = np.eye(2)
+    a2 = a @ a
+    a3 = a2 @ a
+    phi = eye + a + a2 / 2.0 + a3 / 6.0 + a3 @ a / 24.0
+    b = np.array([0.0, inv_mass]) * (h / 6.0)
+    gamma = np.stack([(eye + a + a2 / 2.0 + a3 / 4.0) @ b, (2.0 * eye + a + a2 / 2.0) @ b,
+                      (2.0 * eye + a) @ b, b])
+    return phi, gamma
+
+
 @njit(**JIT, fastmath=FASTMATH, inline="always")
-def _housing(sens, where, loads, hx, hv, k, dx, dv):
-    """The housing resonators' derivatives at stage k: dx[k] = ẋ_h, dv[k] = ẍ_h =
-    (F^b_d − F^b_d(0))/m_h − ω_h² x_h − 2ζ_h ω_h ẋ_h per sensor at the stage state (hx[k],
-    hv[k]), the load F^b_d from ``loads`` (nb×5) at where[s] = (b, d). Rows by index: no
-    array views."""
+def _housing_forcing(sens, where, loads, k, gx, gv):
+    """Add stage k's (0…3) load to the housings' step: gx[s] += Γ_k,x f_k, gv[s] += Γ_k,v f_k
+    (:func:`housing_step`; stage 0 sets them), f_k = F^b_d − F^b_d(0) from ``loads`` (nb×5)
+    at where[s] = (b, d)."""
     for s in range(sens.shape[0]):
         force = loads[where[s, 0], where[s, 1]] - sens[s, H_F0]
-        dx[k, s] = hv[k, s]
-        dv[k, s] = (force * sens[s, H_INV_MASS] - sens[s, H_OMEGA2] * hx[k, s]
-                    - sens[s, H_2ZW] * hv[k, s])
-
-
-@njit(**JIT, fastmath=FASTMATH, inline="always")
-def _housing_predict(hx, hv, k, c, dx, dv):
-    """The housings' stage state k: hx[k] = hx[0] + c dx[k − 1], hv[k] likewise."""
-    for s in range(hx.shape[1]):
-        hx[k, s] = hx[0, s] + c * dx[k - 1, s]
-        hv[k, s] = hv[0, s] + c * dv[k - 1, s]
+        wx = sens[s, H_FORCING + 2 * k] * force
+        wv = sens[s, H_FORCING + 2 * k + 1] * force
+        gx[s] = wx if k == 0 else gx[s] + wx
+        gv[s] = wv if k == 0 else gv[s] + wv
 
 
 @njit(**JIT, fastmath=FASTMATH, inline="always")
@@ -275,15 +292,14 @@ def _predict(out_x, out_v, x, v, c, dx, dv):
 
 @njit(**JIT, fastmath=FASTMATH, inline="always")
 def _stage(restoring, k, c, q, qd, vq, aq, qs, qds, acc, trig, rates, sv, params, rings,
-           offsets, preload, tmat, work, mats, loads, sens, where, hx, hv, dx, dv):
+           offsets, preload, tmat, work, mats, loads, sens, where, gx, gv):
     """RK4 stage k (1…3) at the angles ``trig``: the rotor at (qs, qds) = (q + c vq,
-    q̇ + c aq), its q̈ into ``acc``; the housings at hx[0] + c dx[k − 1], hv[0] + c dv[k − 1],
-    their derivatives into dx[k], dv[k] (see :func:`_rhs`, :func:`_housing`)."""
+    q̇ + c aq), its q̈ into ``acc``; its bearing loads into the housings' step (gx, gv; see
+    :func:`_rhs`, :func:`_housing_forcing`)."""
     _predict(qs, qds, q, qd, c, vq, aq)
-    _housing_predict(hx, hv, k, c, dx, dv)
     _rhs(restoring, qs, qds, trig, rates, sv, params, rings, offsets, preload, tmat, work, mats,
          loads, acc)
-    _housing(sens, where, loads, hx, hv, k, dx, dv)
+    _housing_forcing(sens, where, loads, k, gx, gv)
 
 
 @njit(**JIT, fastmath=FASTMATH, inline="always")
@@ -340,16 +356,14 @@ def _integrate(restoring, state, t0, phi0, h, steps_per_sample, rates, sv, param
     a2 = np.empty(5)
     a3 = np.empty(5)
     a4 = np.empty(5)
-    hx = np.empty((4, ns))  # housing stages: positions, velocities (row 0: the state) ...
-    hv = np.empty((4, ns))
-    hx[0] = housing[:, 0]
-    hv[0] = housing[:, 1]
+    hx = housing[:, 0].copy()  # the housings' x_h, ẋ_h
+    hv = housing[:, 1].copy()
     where = np.empty((ns, 2), dtype=np.int64)  # each sensor's load component (b, d)
     for m in range(ns):
         where[m, 0] = int(sens[m, H_BEARING])
         where[m, 1] = int(sens[m, H_DIRECTION])
-    dx = np.empty((4, ns))
-    dv = np.empty((4, ns))
+    gx = np.empty(ns)  # the housings' step: Σ_k Γ_k f_k (housing_step)
+    gv = np.empty(ns)
     maxdef = sv[S_MAXDEF]
     n_samples = out_t.shape[0]
     sixth = h / 6.0
@@ -377,7 +391,7 @@ def _integrate(restoring, state, t0, phi0, h, steps_per_sample, rates, sv, param
                 _copy_angles(trig_c, trig_a)
             _rhs(restoring, q, qd, trig_a, rates_now, sv, params, rings, offsets, preload, tmat,
                  work, mats, loads, a1)
-            _housing(sens, where, loads, hx, hv, 0, dx, dv)
+            _housing_forcing(sens, where, loads, 0, gx, gv)
             dmax = _max_deformation(params, work)
             if k == 0:
                 out_t[i] = t
@@ -388,8 +402,10 @@ def _integrate(restoring, state, t0, phi0, h, steps_per_sample, rates, sv, param
                 for b in range(nb):
                     for m in range(5):
                         out_loads[i, b, m] = loads[b, m]
-                for m in range(ns):
-                    out_acc[i, m] = dv[0, m]
+                for m in range(ns):  # ẍ_h = (F^b_d − F^b_d(0))/m_h − ω_h² x_h − 2ζ_h ω_h ẋ_h
+                    out_acc[i, m] = ((loads[where[m, 0], where[m, 1]] - sens[m, H_F0])
+                                     * sens[m, H_INV_MASS] - sens[m, H_OMEGA2] * hx[m]
+                                     - sens[m, H_2ZW] * hv[m])
                 if every > 0 and (first + i) % every == 0:
                     _matrices_at(q, trig_a, sv, params, rings, offsets, tmat, work, kout, dout)
                     for m in range(5):
@@ -400,8 +416,8 @@ def _integrate(restoring, state, t0, phi0, h, steps_per_sample, rates, sv, param
             if not dmax <= maxdef:
                 state[:5] = q
                 state[5:] = qd
-                housing[:, 0] = hx[0]
-                housing[:, 1] = hv[0]
+                housing[:, 0] = hx
+                housing[:, 1] = hv
                 status = STATUS_CRUSHED if dmax > maxdef else STATUS_NONFINITE
                 return status, i + (k > 0), t, dmax
             _rotate(trig_a, rot, trig_b)
@@ -410,16 +426,14 @@ def _integrate(restoring, state, t0, phi0, h, steps_per_sample, rates, sv, param
                 all_fault_offsets(params, rings, fd, offsets, trig_b, cage, rates_now,
                                   (k + 0.5) * h, phi + omega * half, t + half)
             _stage(restoring, 1, half, q, qd, qd, a1, q2, qd2, a2, trig_b, rates_now, sv,
-                   params, rings, offsets, preload, tmat, work, mats, loads, sens, where, hx, hv,
-                   dx, dv)
+                   params, rings, offsets, preload, tmat, work, mats, loads, sens, where, gx, gv)
             _stage(restoring, 2, half, q, qd, qd2, a2, q3, qd3, a3, trig_b, rates_now, sv,
-                   params, rings, offsets, preload, tmat, work, mats, loads, sens, where, hx, hv,
-                   dx, dv)
+                   params, rings, offsets, preload, tmat, work, mats, loads, sens, where, gx, gv)
             if faulted:
                 all_fault_offsets(params, rings, fd, offsets, trig_c, cage, rates_now,
                                   (k + 1.0) * h, phi + omega * h, t + h)
             _stage(restoring, 3, h, q, qd, qd3, a3, q4, qd4, a4, trig_c, rates_now, sv, params,
-                   rings, offsets, preload, tmat, work, mats, loads, sens, where, hx, hv, dx, dv)
+                   rings, offsets, preload, tmat, work, mats, loads, sens, where, gx, gv)
             finite = True
             for m in range(5):  # the new state goes to q2, qd2 first: q, qd stay the last good
                 q2[m] = q[m] + sixth * (qd[m] + 2.0 * qd2[m] + 2.0 * qd3[m] + qd4[m])
@@ -428,23 +442,24 @@ def _integrate(restoring, state, t0, phi0, h, steps_per_sample, rates, sv, param
             if not finite:
                 state[:5] = q
                 state[5:] = qd
-                housing[:, 0] = hx[0]
-                housing[:, 1] = hv[0]
+                housing[:, 0] = hx
+                housing[:, 1] = hv
                 return STATUS_NONFINITE, i + (k > 0), t, dmax
             for m in range(5):
                 q[m] = q2[m]
                 qd[m] = qd2[m]
             for m in range(ns):
-                hx[0, m] += sixth * (dx[0, m] + 2.0 * dx[1, m] + 2.0 * dx[2, m] + dx[3, m])
-                hv[0, m] += sixth * (dv[0, m] + 2.0 * dv[1, m] + 2.0 * dv[2, m] + dv[3, m])
+                x = sens[m, H_STEP] * hx[m] + sens[m, H_STEP + 1] * hv[m] + gx[m]
+                hv[m] = sens[m, H_STEP + 2] * hx[m] + sens[m, H_STEP + 3] * hv[m] + gv[m]
+                hx[m] = x
             step += 1
         if slipping:
             for b in range(nb):
                 cage_phase[b] += params[b, P_CAGE] * omega * slip[i, b] * steps_per_sample * h
     state[:5] = q
     state[5:] = qd
-    housing[:, 0] = hx[0]
-    housing[:, 1] = hv[0]
+    housing[:, 0] = hx
+    housing[:, 1] = hv
     return STATUS_OK, n_samples, t0 + step * h, 0.0
 
 
@@ -638,6 +653,9 @@ class Simulator:
             table[i, H_2ZW] = 2.0 * a.damping_ratio * omega
             table[i, H_INV_MASS] = 1.0 / a.mass
             table[i, H_F0] = self._preload[b, d]
+            phi, gamma = housing_step(*table[i, H_OMEGA2:H_INV_MASS + 1], self.step)
+            table[i, H_STEP:H_STEP + 4] = phi.ravel()
+            table[i, H_FORCING:H_FORCING + 8] = gamma.ravel()
         return table
 
     # --- state ----------------------------------------------------------------------------
@@ -700,7 +718,9 @@ class Simulator:
             self.housing_state, t, q, qd, qdd, loads, acc, every, self.sample_index, k, d)
         acc = acc[:done]
         if self.accelerometers:
-            acc += self._noise.normal(0.0, 1.0, acc.shape) * self._noise_rms
+            noise = self._noise.standard_normal(acc.shape)
+            noise *= self._noise_rms
+            acc += noise
         self.shaft_angle += self._sv[S_OMEGA] * (t_end - self.time)
         self.time = t_end
         self.sample_index += done

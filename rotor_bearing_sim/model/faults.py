@@ -16,7 +16,7 @@ from dataclasses import dataclass, replace
 from typing import TYPE_CHECKING, Sequence
 
 import numpy as np
-from scipy.signal import lfilter
+from numba import njit
 
 from ..config import BearingConfig, Spall
 from . import kernel
@@ -102,6 +102,8 @@ def fault_tables(bearings: Sequence[Bearing], seed: int) -> FaultTables:
         for k, (spall, radius) in enumerate(((f.outer_race, r_o), (f.inner_race, r_i))):
             spalls[i, k] = _spall_row(spall, radius, db)
             spalls[i, k, kernel.S_ANGLE] = math.radians(spall.position_deg)
+            spalls[i, k, kernel.S_PITCHES] = nb / (2.0 * math.pi)
+            spalls[i, k, kernel.S_ARC_PITCH] = 2.0 * math.pi * radius / nb
         ball = spalls[i, kernel.SPALL_BALL]
         ball[:] = _spall_row(f.ball, 0.5 * db, db)
         ball[kernel.S_BALL] = f.ball.index - 1
@@ -134,8 +136,16 @@ class CageSlip:
     def next(self, n: int) -> np.ndarray:
         """ε of the next ``n`` samples (n × nb)."""
         a = self._a
-        white = self._rng.standard_normal((n, self.fractions.size)) * math.sqrt(1.0 - a * a)
-        unit, _ = lfilter([1.0], [1.0, -a], white, axis=0, zi=a * self._last[None, :])
-        if n:
-            self._last = unit[-1]
-        return np.ascontiguousarray(unit * self.fractions)
+        out = self._rng.standard_normal((n, self.fractions.size))
+        _low_pass(out, a, math.sqrt(1.0 - a * a), self.fractions, self._last)
+        return out
+
+
+@njit(cache=True)
+def _low_pass(white, a, gain, fractions, last):
+    """white[i] ← fractions · u_i in place, u_i = a u_{i−1} + gain · white[i] from u_{−1} =
+    last (updated to the last u): the first-order low-pass of :class:`CageSlip`."""
+    for i in range(white.shape[0]):
+        for b in range(white.shape[1]):
+            last[b] = gain * white[i, b] + a * last[b]
+            white[i, b] = last[b] * fractions[b]

@@ -76,7 +76,9 @@ S_DB = 6  # ball diameter D_b, m
 S_BALL = 7  # ball spall: its ball's index j
 S_ANGLE = 8  # race spall: the angle ψ_d of its centre; ball spall: its initial spin angle; rad
 S_SPIN = 9  # ball spall: spin angle per shaft angle, BSF/f_s
-S_N = 10
+S_PITCHES = 10  # race spall: balls per rad of the race, Nb/2π
+S_ARC_PITCH = 11  # race spall: arc length between two balls' contacts, 2π R/Nb, m
+S_N = 12
 
 #: load–deflection exponent n of a ball (point) contact, P = K̄ δ^n (Eq 29)
 HERTZ_EXPONENT = 1.5
@@ -199,21 +201,20 @@ def fault_offsets(params, rings, fd, offsets, b, cos_psi, sin_psi, psi, cos_phi,
             for j in range(n):
                 offsets[b, j] += pc * wavy[b, race, m, 1 + j] - ps * wavy[b, race, m,
                                                                             1 + nbmax + j]
-    pitch = 2.0 * math.pi / n  # ball spacing φ_{j+1} − φ_j
     for k in range(2):  # race spalls
         if spalls[b, k, S_DEPTH] <= 0.0:
             continue
-        centre = spalls[b, k, S_ANGLE]  # ψ_d (outer), φs + ψ_d (inner), relative to ψc
-        rel = centre - psi + (phi if k == SPALL_INNER else 0.0)
-        nearest = math.floor(rel / pitch + 0.5)  # ball j sits at ψc + j·pitch
-        radius = spalls[b, k, S_RADIUS]
+        # the centre ψ_d (outer), φs + ψ_d (inner) relative to ψc, in ball pitches 2π/Nb
+        rel = (spalls[b, k, S_ANGLE] - psi + (phi if k == SPALL_INNER else 0.0)) * spalls[
+            b, k, S_PITCHES]
+        nearest = math.floor(rel + 0.5)  # ball j sits at ψc + j·2π/Nb
+        arc = spalls[b, k, S_ARC_PITCH]
         w, lam = _spall_size(spalls, b, k, t)
-        reach = int(0.5 * w / (radius * pitch)) + 1
+        reach = int(0.5 * w / arc) + 1
         j = int(nearest - n * math.floor(nearest / n)) - reach  # the first ball looked at
         for m in range(-reach, reach + 1):
             j += n if j < 0 else (-n if j >= n else 0)
-            offsets[b, j] -= _spall_drop(spalls, b, k, w, lam,
-                                         radius * ((nearest + m) * pitch - rel))
+            offsets[b, j] -= _spall_drop(spalls, b, k, w, lam, arc * (nearest + m - rel))
             j += 1
     if spalls[b, SPALL_BALL, S_DEPTH] > 0.0:
         _ball_spall(spalls, offsets, b, phi, t)
