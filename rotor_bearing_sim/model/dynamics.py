@@ -70,7 +70,8 @@ H_INV_MASS = 4  # 1/m_h, 1/kg
 H_F0 = 5  # F^b_d(0), the preload reaction subtracted, N
 H_STEP = 6  # 4 entries: the RK4 step's state matrix Φ (row-major), see housing_step
 H_FORCING = 10  # 8 entries: the RK4 step's weights (x, v) of the stage forcings 1…4, s², s
-H_N = 18
+H_NOISE = 18  # noise rms, m/s²
+H_N = 19
 
 STATUS_OK = 0
 STATUS_NONFINITE = 1
@@ -318,7 +319,8 @@ def _integrate(restoring, state, t0, phi0, h, steps_per_sample, rates, sv, param
     or 0 rows for none) is each cage's speed fraction ε over sample i, the cage turning at
     Ωc (1 + ε) within it; ``cage_phase`` (nb, rad, updated) the angle slip has added. Housing
     sensors: ``sens`` (n_s × H_N), ``housing`` (n_s × 2: x_h, ẋ_h, updated) integrated in the
-    same RK4 stages, driven by the bearing loads of each stage; out_acc (n × n_s) gets ẍ_h.
+    same RK4 stages, driven by the bearing loads of each stage; out_acc (n × n_s), holding
+    standard normal draws on entry, gets ẍ_h plus the sensor's noise rms times them.
     On a failure ``state`` is the last good state, at the returned time (the start of the
     failing step). Returns (status, samples completed, time of the failure or end, ball
     deformation).
@@ -404,7 +406,8 @@ def _integrate(restoring, state, t0, phi0, h, steps_per_sample, rates, sv, param
                 for m in range(ns):  # ẍ_h = (F^b_d − F^b_d(0))/m_h − ω_h² x_h − 2ζ_h ω_h ẋ_h
                     out_acc[i, m] = ((loads[where[m, 0], where[m, 1]] - sens[m, H_F0])
                                      * sens[m, H_INV_MASS] - sens[m, H_OMEGA2] * hx[m]
-                                     - sens[m, H_2ZW] * hv[m])
+                                     - sens[m, H_2ZW] * hv[m]
+                                     + sens[m, H_NOISE] * out_acc[i, m])
                 if every > 0 and (first + i) % every == 0:
                     _matrices_at(q, trig_a, sv, params, rings, offsets, tmat, work, kout, dout)
                     for m in range(5):
@@ -557,7 +560,6 @@ class Simulator:
         self.accelerometer_names = tuple(a.name for a in self.accelerometers)
         self._sensors = self._sensor_table()
         self.housing_state = np.zeros((len(self.accelerometers), 2))
-        self._noise_rms = np.array([a.noise_rms for a in self.accelerometers])
         self._noise = np.random.default_rng([seed, 2])
         sv = np.zeros(N_SYS)
         sv[S_INV_M:S_INV_M + 5] = 1.0 / np.diag(r.mass_matrix())
@@ -657,6 +659,7 @@ class Simulator:
             phi, gamma = housing_step(*table[i, H_OMEGA2:H_INV_MASS + 1], self.step)
             table[i, H_STEP:H_STEP + 4] = phi.ravel()
             table[i, H_FORCING:H_FORCING + 8] = gamma.ravel()
+            table[i, H_NOISE] = a.noise_rms
         return table
 
     # --- state ----------------------------------------------------------------------------
@@ -710,7 +713,7 @@ class Simulator:
                 else np.empty(0, dtype=np.int64))
         k = np.empty((rows.size, 5, 5))
         d = np.empty_like(k)
-        acc = np.empty((n, len(self.accelerometers)))
+        acc = self._noise.standard_normal((n, len(self.accelerometers)))  # the noise draws
         slip = self._slip.next(n) if self._slip is not None else np.zeros((0, nb))
         status, done, t_end, dmax = self._integrator(
             self.state, self.time, self.shaft_angle, self.step, self.steps_per_sample,
@@ -718,10 +721,6 @@ class Simulator:
             self._work, self._faults, self._offsets, slip, self._cage_phase, self._sensors,
             self.housing_state, t, q, qd, qdd, loads, acc, every, self.sample_index, k, d)
         acc = acc[:done]
-        if self.accelerometers:
-            noise = self._noise.standard_normal(acc.shape)
-            noise *= self._noise_rms
-            acc += noise
         self.shaft_angle += self._sv[S_OMEGA] * (t_end - self.time)
         self.time = t_end
         self.sample_index += done
