@@ -498,9 +498,13 @@ def test_spindle_bench_json():
     out = json.loads(res.stdout)
     assert out["us_per_step"] > 0.0 and out["real_time_factor"] > 0.0
     assert out["us_per_step"] == pytest.approx(1e6 / out["steps_per_s"])
-    assert set(out["variants"]) == {"quasi_linear", "cage_rotation_false"}
+    assert set(out["variants"]) == {"quasi_linear", "cage_rotation_false", "accelerometers",
+                                    "faulted"}
     for v in out["variants"].values():
         assert v["us_per_step"] > 0.0 and v["real_time_factor"] > 0.0
+        assert v["vs_default"] == pytest.approx(out["us_per_step"] / v["us_per_step"])
+    assert "outer-race spall" in out["variants"]["faulted"]["description"]
+    assert out["faulted_target"] == 0.8
     c = out["configuration"]
     assert c["bearings"] == {"left": 16, "right": 16} and c["step_rate_hz"] == 51200.0
     assert c["damping"] == {"left": 40.0, "right": 40.0} and c["eccentricity"] == [18e-6, 18e-6]

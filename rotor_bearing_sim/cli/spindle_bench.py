@@ -7,10 +7,14 @@ best of N runs, plus the JIT warm-up time.
 
 The benchmarked configuration is the given one (default: the embedded grinding spindle, 2 × 16
 balls, nonlinear contact, cage rotation, RK4 at 51.2 kHz) with C_v = 40 N·s/m on every bearing
-and μa = μb = 18 µm (Section 3.4), then the ``-p`` overrides. Also timed: the quasi-linear model
-(Eq 67) and the frozen cage (K_std). Warm-up: the first call in this process, and the import and
-first call of a fresh process with the numba cache as configured (warm) and with an empty
-temporary cache (cold).
+and μa = μb = 18 µm (Section 3.4), then the ``-p`` overrides; it is timed healthy and without
+housing accelerometers (the rotor's integrator alone). Also timed, with the runs of all models
+interleaved so that a load on the machine falls on each alike: the quasi-linear model (Eq 67),
+the frozen cage (K_std), the configured accelerometers (``sensors``), and a faulted bearing: an
+outer-race spall (1 mm × 20 µm, in the load zone at 270°) on the first bearing, 1 % cage slip on
+every bearing and the accelerometers, with its speed relative to the healthy one (target
+≥ 0.8×). Warm-up: the first call in this process, and the import and first call of a fresh
+process with the numba cache as configured (warm) and with an empty temporary cache (cold).
 """
 from __future__ import annotations
 
@@ -37,6 +41,10 @@ BENCH_ECCENTRICITY = 18e-6  # m, μa = μb (Section 3.4)
 VARIANTS = (("quasi_linear", "quasi-linear K^cg q + D^cg q̇ (Eq 67)",
              {"model.contact_model": "quasi_linear"}),
             ("cage_rotation_false", "cage frozen (K_std)", {"model.cage_rotation": False}))
+FAULT_SPALL = {"depth": 2.0e-5, "width": 1.0e-3, "position_deg": 270.0}  # m, m, deg
+FAULT_SLIP = 0.01  # cage-speed fraction (std)
+#: the faulted model's speed relative to the healthy default that the twin must keep
+FAULTED_TARGET = 0.8
 PROBE_TIMEOUT_S = 900.0
 
 # run in a fresh interpreter: import time, then set-up + first call (JIT compile or cache load)
@@ -76,26 +84,43 @@ def bench_config(args) -> SpindleConfig:
     return load_config(path, settings + list(args.params))
 
 
-def time_model(cfg: SpindleConfig, duration: float, repeat: int) -> dict:
-    """Best-of-``repeat`` wall time of ``duration`` simulated seconds (one Simulator.run call
-    each, continuing from the previous state), and this process's first call."""
-    start = time.perf_counter()
-    sim = Simulator(cfg)
-    sim.run(1)
-    first = time.perf_counter() - start
-    n = max(1, int(round(duration * sim.sample_rate)))
-    walls = []
+def faulted_config(cfg: SpindleConfig) -> SpindleConfig:
+    """``cfg`` with the bench's faults: the outer-race spall :data:`FAULT_SPALL` on the first
+    bearing and the cage slip :data:`FAULT_SLIP` on every bearing."""
+    first = cfg.bearings[0].name
+    faults = {f"bearings.{first}.faults.outer_race.{k}": v for k, v in FAULT_SPALL.items()}
+    faults.update({f"bearings.{b.name}.faults.cage_slip": FAULT_SLIP for b in cfg.bearings})
+    return cfg.with_parameters(**faults)
+
+
+def time_models(models: dict[str, Simulator], duration: float, repeat: int) -> dict:
+    """Per model: best-of-``repeat`` wall time of ``duration`` simulated seconds (one
+    Simulator.run call each, continuing from the previous state; the models' runs taken in
+    turn), and this process's first call."""
+    first = {}
+    for name, sim in models.items():
+        start = time.perf_counter()
+        sim.run(1)
+        first[name] = time.perf_counter() - start
+    walls: dict[str, list[float]] = {name: [] for name in models}
     for _ in range(repeat):
-        t0 = time.perf_counter()
-        sim.run(n)
-        walls.append(time.perf_counter() - t0)
-    best = min(walls)
-    steps = n * sim.steps_per_sample
-    simulated = n / sim.sample_rate
-    return {"us_per_step": 1e6 * best / steps, "steps_per_s": steps / best,
-            "real_time_factor": simulated / best, "best_wall_s": best,
-            "median_wall_s": statistics.median(walls), "steps": steps,
-            "simulated_s": simulated, "first_call_s": first}
+        for name, sim in models.items():
+            n = max(1, int(round(duration * sim.sample_rate)))
+            t0 = time.perf_counter()
+            sim.run(n)
+            walls[name].append(time.perf_counter() - t0)
+    out = {}
+    for name, sim in models.items():
+        n = max(1, int(round(duration * sim.sample_rate)))
+        best = min(walls[name])
+        steps = n * sim.steps_per_sample
+        simulated = n / sim.sample_rate
+        out[name] = {"us_per_step": 1e6 * best / steps, "steps_per_s": steps / best,
+                     "real_time_factor": simulated / best, "best_wall_s": best,
+                     "median_wall_s": statistics.median(walls[name]), "steps": steps,
+                     "simulated_s": simulated,
+                     "first_call_s": first[name]}
+    return out
 
 
 class ProbeError(RuntimeError):
@@ -120,12 +145,27 @@ def probe(cfg: SpindleConfig, cache_dir: str | None) -> dict:
 
 
 def bench(cfg: SpindleConfig, duration: float, repeat: int, cold: bool) -> dict:
-    result = time_model(cfg, duration, repeat)
-    result["variants"] = {}
-    for name, what, overrides in VARIANTS:
-        result["variants"][name] = {
-            "description": what,
-            **time_model(cfg.with_parameters(**overrides), duration, repeat)}
+    build = time.perf_counter()
+    models = {"default": Simulator(cfg, accelerometers=())}
+    first_build = time.perf_counter() - build
+    for name, _, overrides in VARIANTS:
+        models[name] = Simulator(cfg.with_parameters(**overrides), accelerometers=())
+    models["accelerometers"] = Simulator(cfg)
+    models["faulted"] = Simulator(faulted_config(cfg))
+    timed = time_models(models, duration, repeat)
+    result = timed.pop("default")
+    result["first_call_s"] += first_build
+    what = dict((name, text) for name, text, _ in VARIANTS)
+    sensors = ", ".join(a.name for a in cfg.sensors) or "none"
+    what["accelerometers"] = f"healthy, housing accelerometers ({sensors})"
+    spall = FAULT_SPALL
+    what["faulted"] = (f"outer-race spall {1e3 * spall['width']:g} mm × "
+                       f"{1e6 * spall['depth']:g} µm on {cfg.bearings[0].name}, "
+                       f"{100 * FAULT_SLIP:g} % cage slip, accelerometers")
+    result["variants"] = {name: {"description": what[name], **r,
+                                 "vs_default": r["steps_per_s"] / result["steps_per_s"]}
+                          for name, r in timed.items()}
+    result["faulted_target"] = FAULTED_TARGET
     warmup = {"this_process_first_call_s": result["first_call_s"],
               "warm_cache": probe(cfg, None), "cold_cache": None}
     if cold:
@@ -156,7 +196,7 @@ def bench(cfg: SpindleConfig, duration: float, repeat: int, cold: bool) -> dict:
 
 def _row(name: str, r: dict) -> str:
     return (f"  {name:<22}{r['us_per_step']:10.3f}{r['steps_per_s']:14.4g}"
-            f"{r['real_time_factor']:12.1f}")
+            f"{r['real_time_factor']:12.1f}{r.get('vs_default', 1.0):11.2f}×")
 
 
 def render(r: dict) -> str:
@@ -173,10 +213,13 @@ def render(r: dict) -> str:
         f"{1e6 * c['eccentricity'][0]:g}/{1e6 * c['eccentricity'][1]:g} µm, RK4 step "
         f"{1e6 * c['step_s']:.4g} µs ({c['step_rate_hz'] / 1e3:g} kHz); "
         f"{r['simulated_s']:g} s simulated per run, best of {r['repeat']}, one core",
-        f"  {'model':<22}{'µs/step':>10}{'steps/s':>14}{'real time ×':>12}",
+        f"  {'model':<22}{'µs/step':>10}{'steps/s':>14}{'real time ×':>12}{'vs healthy':>12}",
         _row(f"{c['contact_model']}" + (", cage" if c["cage_rotation"] else ""), r),
     ]
     lines += [_row(name, v) for name, v in r["variants"].items()]
+    f = r["variants"]["faulted"]
+    lines.append(f"faulted: {f['description']}: {f['vs_default']:.2f}× the healthy speed "
+                 f"(target ≥ {r['faulted_target']:g}×)")
     lines.append(f"JIT warm-up (set-up + first call): this process "
                  f"{w['this_process_first_call_s']:.2f} s; new process, warm cache "
                  f"{fresh(w['warm_cache'])}"
