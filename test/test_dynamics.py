@@ -84,6 +84,7 @@ for contact in ("nonlinear", "quasi_linear"):
     sim.derivative(0.0, np.zeros(10))
     sim.matrices()
     sim.energy()
+Simulator(load_config(None, ["bearings.left.faults.outer_race.depth:=2e-5"])).run(4)
 modal_analysis(sim.rotor, 3000.0)
 sim.rotor.bearings[0].ball_states(np.zeros(5))
 kernels = {f"{m.__name__}.{name}": f for m in list(sys.modules.values())
@@ -113,7 +114,29 @@ def test_a_warm_cache_compiles_nothing(tmp_path):
     entries = [f"rotor_bearing_sim.model.dynamics._{name}_{contact}"
                for name in ("integrate", "derivative")
                for contact in ("nonlinear", "quasi_linear")]
+    entries.append("rotor_bearing_sim.model.dynamics._integrate_race_spalls")
     assert all(second["cache_hits"].get(e) for e in entries), second["cache_hits"]
+
+
+def test_the_loop_compiled_for_race_spalls_gives_the_general_fault_kernels_run():
+    """Race spalls alone (with slip and sensors) take a stepping loop compiled without the
+    rare faults' code; the general fault kernel gives the same run."""
+    faults = ["bearings.left.faults.outer_race.depth:=2e-5",
+              "bearings.left.faults.outer_race.position_deg:=270.0",
+              "bearings.right.faults.inner_race.depth:=1e-5",
+              "bearings.right.faults.inner_race.profile:=half_sine",
+              "bearings.left.faults.cage_slip:=0.01"]
+    runs = []
+    for specialised in (True, False):
+        sim = simulator(*faults, wrench=CUTTING)
+        assert sim._race_spalls_only
+        sim._race_spalls_only = specialised
+        runs.append(sim.run(3000, matrices_every=500))
+    healthy = simulator(wrench=CUTTING).run(3000)
+    for key in ("q", "bearing_loads", "accelerometers", "stiffness"):
+        a, b = getattr(runs[0], key), getattr(runs[1], key)
+        np.testing.assert_allclose(a, b, rtol=0.0, atol=1e-12 * np.max(np.abs(b)), err_msg=key)
+    assert np.max(np.abs(runs[0].bearing_loads - healthy.bearing_loads)) > 1.0  # N: spalls act
 
 
 @pytest.mark.parametrize("model", MODELS)

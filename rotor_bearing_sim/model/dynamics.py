@@ -43,7 +43,10 @@ from .kernel import (
     P_POS,
     all_fault_offsets,
     bearing_load,
+    bearing_offsets,
+    fault_offsets,
     max_deformation,
+    race_spall_offsets,
     rotor_load,
     to_bearing,
 )
@@ -303,9 +306,9 @@ def _stage(restoring, k, c, q, qd, vq, aq, qs, qds, acc, trig, rates, sv, params
 
 
 @njit(**JIT, fastmath=FASTMATH, inline="always")
-def _integrate(restoring, state, t0, phi0, h, steps_per_sample, rates, sv, params, rings,
-               preload, tmat, work, fd, offsets, slip, cage_phase, sens, housing, out_t, out_q,
-               out_qd, out_qdd, out_loads, out_acc, every, first, out_k, out_d):
+def _integrate(restoring, offsets_of, state, t0, phi0, h, steps_per_sample, rates, sv, params,
+               rings, preload, tmat, work, fd, offsets, slip, cage_phase, sens, housing, out_t,
+               out_q, out_qd, out_qdd, out_loads, out_acc, every, first, out_k, out_d):
     """Advance ``state`` (10: q, q̇; updated in place) by len(out_t) samples of
     ``steps_per_sample`` RK4 steps of h seconds from time t0 and shaft angle φs = phi0.
 
@@ -314,8 +317,9 @@ def _integrate(restoring, state, t0, phi0, h, steps_per_sample, rates, sv, param
     stages are written out: no array views are made in the loop. K^cg and D^cg are written to
     out_k, out_d at the samples whose global index (first + i) is a multiple of ``every`` (> 0).
 
-    Faults: before each stage the faulted bearings' ball offsets (``fd``, see
-    :func:`.kernel.fault_offsets`) are set in ``offsets``. Cage slip: ``slip`` (n_samples × nb,
+    Faults: before each stage the faulted bearings' ball offsets (``fd``; ``offsets_of``:
+    :func:`.kernel.fault_offsets` or, for race spalls alone, :func:`.kernel.race_spall_offsets`,
+    chosen at compile time) are set in ``offsets``. Cage slip: ``slip`` (n_samples × nb,
     or 0 rows for none) is each cage's speed fraction ε over sample i, the cage turning at
     Ωc (1 + ε) within it; ``cage_phase`` (nb, rad, updated) the angle slip has added. Housing
     sensors: ``sens`` (n_s × H_N), ``housing`` (n_s × 2: x_h, ẋ_h, updated) integrated in the
@@ -386,8 +390,8 @@ def _integrate(restoring, state, t0, phi0, h, steps_per_sample, rates, sv, param
             if k == 0:
                 _angles(phi, sv, params, cage_phase, trig_a, cage)
                 if faulted and i == 0:  # else the offsets of the last stage, at this time
-                    all_fault_offsets(params, rings, fd, offsets, trig_a, cage, rates_now, 0.0,
-                                      phi, t)
+                    bearing_offsets(offsets_of, params, rings, fd, offsets, trig_a, cage,
+                                    rates_now, 0.0, phi, t)
             else:
                 _copy_angles(trig_c, trig_a)
             _rhs(restoring, q, qd, trig_a, rates_now, sv, params, rings, offsets, preload, tmat,
@@ -425,15 +429,15 @@ def _integrate(restoring, state, t0, phi0, h, steps_per_sample, rates, sv, param
             _rotate(trig_a, rot, trig_b)
             _rotate(trig_b, rot, trig_c)
             if faulted:
-                all_fault_offsets(params, rings, fd, offsets, trig_b, cage, rates_now,
-                                  (k + 0.5) * h, phi + omega * half, t + half)
+                bearing_offsets(offsets_of, params, rings, fd, offsets, trig_b, cage,
+                                rates_now, (k + 0.5) * h, phi + omega * half, t + half)
             _stage(restoring, 1, half, q, qd, qd, a1, q2, qd2, a2, trig_b, rates_now, sv,
                    params, rings, offsets, preload, tmat, work, mats, loads, sens, where, gx, gv)
             _stage(restoring, 2, half, q, qd, qd2, a2, q3, qd3, a3, trig_b, rates_now, sv,
                    params, rings, offsets, preload, tmat, work, mats, loads, sens, where, gx, gv)
             if faulted:
-                all_fault_offsets(params, rings, fd, offsets, trig_c, cage, rates_now,
-                                  (k + 1.0) * h, phi + omega * h, t + h)
+                bearing_offsets(offsets_of, params, rings, fd, offsets, trig_c, cage,
+                                rates_now, (k + 1.0) * h, phi + omega * h, t + h)
             _stage(restoring, 3, h, q, qd, qd3, a3, q4, qd4, a4, trig_c, rates_now, sv, params,
                    rings, offsets, preload, tmat, work, mats, loads, sens, where, gx, gv)
             finite = True
@@ -470,10 +474,25 @@ def _integrate_nonlinear(state, t0, phi0, h, steps_per_sample, rates, sv, params
                          tmat, work, fd, offsets, slip, cage_phase, sens, housing, out_t, out_q,
                          out_qd, out_qdd, out_loads, out_acc, every, first, out_k, out_d):
     """:func:`_integrate` with the nonlinear ball forces, compiled as one loop."""
-    return _integrate(_nonlinear_load, state, t0, phi0, h, steps_per_sample, rates, sv, params,
-                      rings, preload, tmat, work, fd, offsets, slip, cage_phase, sens, housing,
-                      out_t, out_q, out_qd, out_qdd, out_loads, out_acc, every, first, out_k,
-                      out_d)
+    return _integrate(_nonlinear_load, fault_offsets, state, t0, phi0, h, steps_per_sample,
+                      rates, sv, params, rings, preload, tmat, work, fd, offsets, slip,
+                      cage_phase, sens, housing, out_t, out_q, out_qd, out_qdd, out_loads,
+                      out_acc, every, first, out_k, out_d)
+
+
+@njit(**JIT, fastmath=FASTMATH)
+def _integrate_race_spalls(state, t0, phi0, h, steps_per_sample, rates, sv, params, rings,
+                           preload, tmat, work, fd, offsets, slip, cage_phase, sens, housing,
+                           out_t, out_q, out_qd, out_qdd, out_loads, out_acc, every, first,
+                           out_k, out_d):
+    """:func:`_integrate_nonlinear` when race spalls are the only faults that offset the balls
+    (``FaultTables.race_spalls_only``; any cage slip and sensors): the same results, without
+    the code of the rare faults in every stage, whose register pressure alone slows the
+    stepping loop by about a tenth."""
+    return _integrate(_nonlinear_load, race_spall_offsets, state, t0, phi0, h,
+                      steps_per_sample, rates, sv, params, rings, preload, tmat, work, fd,
+                      offsets, slip, cage_phase, sens, housing, out_t, out_q, out_qd, out_qdd,
+                      out_loads, out_acc, every, first, out_k, out_d)
 
 
 @njit(**JIT, fastmath=FASTMATH)
@@ -482,10 +501,10 @@ def _integrate_quasi_linear(state, t0, phi0, h, steps_per_sample, rates, sv, par
                             out_t, out_q, out_qd, out_qdd, out_loads, out_acc, every, first,
                             out_k, out_d):
     """:func:`_integrate` with the quasi-linear restoring force (Eq 67)."""
-    return _integrate(_quasi_linear_load, state, t0, phi0, h, steps_per_sample, rates, sv,
-                      params, rings, preload, tmat, work, fd, offsets, slip, cage_phase, sens,
-                      housing, out_t, out_q, out_qd, out_qdd, out_loads, out_acc, every, first,
-                      out_k, out_d)
+    return _integrate(_quasi_linear_load, fault_offsets, state, t0, phi0, h, steps_per_sample,
+                      rates, sv, params, rings, preload, tmat, work, fd, offsets, slip,
+                      cage_phase, sens, housing, out_t, out_q, out_qd, out_qdd, out_loads,
+                      out_acc, every, first, out_k, out_d)
 
 
 @njit(**JIT, inline="always")
@@ -591,6 +610,7 @@ class Simulator:
         running keeps its state)."""
         self._faults = rotor.faults.data
         self._offsets = rotor.faults.offsets()
+        self._race_spalls_only = rotor.faults.race_spalls_only
         fractions = rotor.faults.cage_slip
         if not np.any(fractions > 0.0):
             self._slip = None
@@ -715,7 +735,9 @@ class Simulator:
         d = np.empty_like(k)
         acc = self._noise.standard_normal((n, len(self.accelerometers)))  # the noise draws
         slip = self._slip.next(n) if self._slip is not None else np.zeros((0, nb))
-        status, done, t_end, dmax = self._integrator(
+        integrator = (_integrate_race_spalls if self._race_spalls_only
+                      and self._integrator is _integrate_nonlinear else self._integrator)
+        status, done, t_end, dmax = integrator(
             self.state, self.time, self.shaft_angle, self.step, self.steps_per_sample,
             self._rates, self._sv, self._params, self._rings, self._preload, self._tmat,
             self._work, self._faults, self._offsets, slip, self._cage_phase, self._sensors,

@@ -52,6 +52,14 @@ class FaultTables:
         """A zeroed offsets array o_j (nb × Nb, m) for these bearings."""
         return np.zeros(self.deviations.shape)
 
+    @property
+    def race_spalls_only(self) -> bool:
+        """True if race spalls are the only faults that offset the balls (no diameter
+        deviations, waviness or ball spall): :func:`.kernel.race_spall_offsets` suffices."""
+        return bool(np.any(self.spalls[:, :kernel.SPALL_BALL, kernel.S_DEPTH] > 0.0)
+                    and not np.any(self.spalls[:, kernel.SPALL_BALL, kernel.S_DEPTH] > 0.0)
+                    and not np.any(self.deviations) and not np.any(self.waviness[..., 0]))
+
 
 def ball_diameter_deviations(config: BearingConfig, seed: int) -> np.ndarray:
     """ΔD_j (Nb, m): as given, or drawn N(0, ball_diameter_std²) from ``faults.seed`` and the

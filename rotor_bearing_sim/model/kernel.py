@@ -201,6 +201,28 @@ def fault_offsets(params, rings, fd, offsets, b, cos_psi, sin_psi, psi, cos_phi,
             for j in range(n):
                 offsets[b, j] += pc * wavy[b, race, m, 1 + j] - ps * wavy[b, race, m,
                                                                             1 + nbmax + j]
+    _race_spalls(spalls, offsets, b, n, psi, phi, t)
+    if spalls[b, SPALL_BALL, S_DEPTH] > 0.0:
+        _ball_spall(spalls, offsets, b, phi, t)
+
+
+@njit(**JIT, fastmath=FASTMATH, inline="always")
+def race_spall_offsets(params, rings, fd, offsets, b, cos_psi, sin_psi, psi, cos_phi, sin_phi,
+                       phi, t):
+    """:func:`fault_offsets` of a bearing whose only faults that offset the balls are race
+    spalls (no diameter deviations, waviness or ball spall): the same offsets, compiled
+    without the code of the others (``FaultTables.race_spalls_only``)."""
+    spalls = fd[2]
+    n = int(params[b, P_NB])
+    for j in range(n):
+        offsets[b, j] = 0.0
+    _race_spalls(spalls, offsets, b, n, psi, phi, t)
+
+
+@njit(**JIT, fastmath=FASTMATH, inline="always")
+def _race_spalls(spalls, offsets, b, n, psi, phi, t):
+    """offsets[b, j] −= λ_j of the race spalls of bearing b (n balls) at cage angle ``psi``,
+    shaft angle ``phi`` (rad) and time t (s) (:func:`fault_offsets`)."""
     for k in range(2):  # race spalls
         if spalls[b, k, S_DEPTH] <= 0.0:
             continue
@@ -216,8 +238,6 @@ def fault_offsets(params, rings, fd, offsets, b, cos_psi, sin_psi, psi, cos_phi,
             j += n if j < 0 else (-n if j >= n else 0)
             offsets[b, j] -= _spall_drop(spalls, b, k, w, lam, arc * (nearest + m - rel))
             j += 1
-    if spalls[b, SPALL_BALL, S_DEPTH] > 0.0:
-        _ball_spall(spalls, offsets, b, phi, t)
 
 
 @njit(**JIT, fastmath=FASTMATH)
@@ -236,13 +256,20 @@ def _ball_spall(spalls, offsets, b, phi, t):
 
 
 @njit(**JIT, fastmath=FASTMATH, inline="always")
-def all_fault_offsets(params, rings, fd, offsets, trig, cage, rates, dt, phi, t):
-    """:func:`fault_offsets` of every faulted bearing; trig as in :func:`rotor_load`, trig[0]
-    = (cos φs, sin φs); the cage angles cage[b] + rates[b]·dt (rad)."""
+def bearing_offsets(offsets_of, params, rings, fd, offsets, trig, cage, rates, dt, phi, t):
+    """``offsets_of`` (:func:`fault_offsets` or :func:`race_spall_offsets`, chosen at compile
+    time) of every faulted bearing; trig as in :func:`rotor_load`, trig[0] = (cos φs, sin φs);
+    the cage angles cage[b] + rates[b]·dt (rad)."""
     for b in range(params.shape[0]):
         if fd[0][b] != 0.0:
-            fault_offsets(params, rings, fd, offsets, b, trig[1 + b, 0], trig[1 + b, 1],
-                          cage[b] + rates[b] * dt, trig[0, 0], trig[0, 1], phi, t)
+            offsets_of(params, rings, fd, offsets, b, trig[1 + b, 0], trig[1 + b, 1],
+                       cage[b] + rates[b] * dt, trig[0, 0], trig[0, 1], phi, t)
+
+
+@njit(**JIT, fastmath=FASTMATH, inline="always")
+def all_fault_offsets(params, rings, fd, offsets, trig, cage, rates, dt, phi, t):
+    """:func:`fault_offsets` of every faulted bearing (see :func:`bearing_offsets`)."""
+    bearing_offsets(fault_offsets, params, rings, fd, offsets, trig, cage, rates, dt, phi, t)
 
 
 @njit(**JIT, fastmath=FASTMATH, inline="always")
