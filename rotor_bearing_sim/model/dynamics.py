@@ -676,7 +676,8 @@ class Simulator:
             table[i, H_2ZW] = 2.0 * a.damping_ratio * omega
             table[i, H_INV_MASS] = 1.0 / a.mass
             table[i, H_F0] = self._preload[b, d]
-            phi, gamma = housing_step(*table[i, H_OMEGA2:H_INV_MASS + 1], self.step)
+            phi, gamma = housing_step(table[i, H_OMEGA2], table[i, H_2ZW],
+                                      table[i, H_INV_MASS], self.step)
             table[i, H_STEP:H_STEP + 4] = phi.ravel()
             table[i, H_FORCING:H_FORCING + 8] = gamma.ravel()
             table[i, H_NOISE] = a.noise_rms
