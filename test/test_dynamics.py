@@ -84,6 +84,7 @@ for contact in ("nonlinear", "quasi_linear"):
     sim.derivative(0.0, np.zeros(10))
     sim.matrices()
     sim.energy()
+Simulator(load_config(None, ["bearings.left.faults.outer_race.depth:=2e-5"])).run(4)
 modal_analysis(sim.rotor, 3000.0)
 sim.rotor.bearings[0].ball_states(np.zeros(5))
 kernels = {f"{m.__name__}.{name}": f for m in list(sys.modules.values())
@@ -113,7 +114,29 @@ def test_a_warm_cache_compiles_nothing(tmp_path):
     entries = [f"rotor_bearing_sim.model.dynamics._{name}_{contact}"
                for name in ("integrate", "derivative")
                for contact in ("nonlinear", "quasi_linear")]
+    entries.append("rotor_bearing_sim.model.dynamics._integrate_race_spalls")
     assert all(second["cache_hits"].get(e) for e in entries), second["cache_hits"]
+
+
+def test_the_loop_compiled_for_race_spalls_gives_the_general_fault_kernels_run():
+    """Race spalls alone (with slip and sensors) take a stepping loop compiled without the
+    rare faults' code; the general fault kernel gives the same run."""
+    faults = ["bearings.left.faults.outer_race.depth:=2e-5",
+              "bearings.left.faults.outer_race.position_deg:=270.0",
+              "bearings.right.faults.inner_race.depth:=1e-5",
+              "bearings.right.faults.inner_race.profile:=half_sine",
+              "bearings.left.faults.cage_slip:=0.01"]
+    runs = []
+    for specialised in (True, False):
+        sim = simulator(*faults, wrench=CUTTING)
+        assert sim._race_spalls_only
+        sim._race_spalls_only = specialised
+        runs.append(sim.run(3000, matrices_every=500))
+    healthy = simulator(wrench=CUTTING).run(3000)
+    for key in ("q", "bearing_loads", "accelerometers", "stiffness"):
+        a, b = getattr(runs[0], key), getattr(runs[1], key)
+        np.testing.assert_allclose(a, b, rtol=0.0, atol=1e-12 * np.max(np.abs(b)), err_msg=key)
+    assert np.max(np.abs(runs[0].bearing_loads - healthy.bearing_loads)) > 1.0  # N: spalls act
 
 
 @pytest.mark.parametrize("model", MODELS)
@@ -499,9 +522,13 @@ def test_spindle_bench_json():
     out = json.loads(res.stdout)
     assert out["us_per_step"] > 0.0 and out["real_time_factor"] > 0.0
     assert out["us_per_step"] == pytest.approx(1e6 / out["steps_per_s"])
-    assert set(out["variants"]) == {"quasi_linear", "cage_rotation_false"}
+    assert set(out["variants"]) == {"quasi_linear", "cage_rotation_false", "accelerometers",
+                                    "faulted"}
     for v in out["variants"].values():
         assert v["us_per_step"] > 0.0 and v["real_time_factor"] > 0.0
+        assert v["vs_default"] == pytest.approx(out["us_per_step"] / v["us_per_step"])
+    assert "outer-race spall" in out["variants"]["faulted"]["description"]
+    assert out["faulted_target"] == 0.8
     c = out["configuration"]
     assert c["bearings"] == {"left": 16, "right": 16} and c["step_rate_hz"] == 51200.0
     assert c["damping"] == {"left": 40.0, "right": 40.0} and c["eccentricity"] == [18e-6, 18e-6]

@@ -43,7 +43,10 @@ from .kernel import (
     P_POS,
     all_fault_offsets,
     bearing_load,
+    bearing_offsets,
+    fault_offsets,
     max_deformation,
+    race_spall_offsets,
     rotor_load,
     to_bearing,
 )
@@ -68,7 +71,10 @@ H_OMEGA2 = 2  # ω_h² = k_h/m_h, 1/s²
 H_2ZW = 3  # 2 ζ_h ω_h = c_h/m_h, 1/s
 H_INV_MASS = 4  # 1/m_h, 1/kg
 H_F0 = 5  # F^b_d(0), the preload reaction subtracted, N
-H_N = 6
+H_STEP = 6  # 4 entries: the RK4 step's state matrix Φ (row-major), see housing_step
+H_FORCING = 10  # 8 entries: the RK4 step's weights (x, v) of the stage forcings 1…4, s², s
+H_NOISE = 18  # noise rms, m/s²
+H_N = 19
 
 STATUS_OK = 0
 STATUS_NONFINITE = 1
@@ -243,25 +249,40 @@ def _matrices_at(q, trig, sv, params, rings, offsets, tmat, work, kout, dout):
                     dout[i, k] = 0.0
 
 
+def housing_step(omega2: float, two_zeta_omega: float, inv_mass: float, h: float
+                 ) -> tuple[np.ndarray, np.ndarray]:
+    """One classical RK4 step of h s of a housing resonator y = (x_h, ẋ_h), ẏ = A y + B f,
+    A = [[0, 1], [−ω_h², −2ζ_h ω_h]], B = [0, 1/m_h], f the load of each stage less F^b_d(0),
+    written out: y ← Φ y + Σ_k Γ_k f_k with Φ = Σ_{i≤4} (hA)^i/i! and (stage times t, t + h/2,
+    t + h/2, t + h)
+
+        Γ_1 = h/6 (I + hA + (hA)²/2 + (hA)³/4) B,   Γ_2 = h/6 (2I + hA + (hA)²/2) B,
+        Γ_3 = h/6 (2I + hA) B,                      Γ_4 = h/6 B,
+
+    the same RK4 as the rotor's stages, linear in y and f: no stage states. Returns Φ (2×2)
+    and Γ (4×2: rows Γ_k)."""
+    a = np.array([[0.0, 1.0], [-omega2, -two_zeta_omega]]) * h
+    eye = np.eye(2)
+    a2 = a @ a
+    a3 = a2 @ a
+    phi = eye + a + a2 / 2.0 + a3 / 6.0 + a3 @ a / 24.0
+    b = np.array([0.0, inv_mass]) * (h / 6.0)
+    gamma = np.stack([(eye + a + a2 / 2.0 + a3 / 4.0) @ b, (2.0 * eye + a + a2 / 2.0) @ b,
+                      (2.0 * eye + a) @ b, b])
+    return phi, gamma
+
+
 @njit(**JIT, fastmath=FASTMATH, inline="always")
-def _housing(sens, where, loads, hx, hv, k, dx, dv):
-    """The housing resonators' derivatives at stage k: dx[k] = ẋ_h, dv[k] = ẍ_h =
-    (F^b_d − F^b_d(0))/m_h − ω_h² x_h − 2ζ_h ω_h ẋ_h per sensor at the stage state (hx[k],
-    hv[k]), the load F^b_d from ``loads`` (nb×5) at where[s] = (b, d). Rows by index: no
-    array views."""
+def _housing_forcing(sens, where, loads, k, gx, gv):
+    """Add stage k's (0…3) load to the housings' step: gx[s] += Γ_k,x f_k, gv[s] += Γ_k,v f_k
+    (:func:`housing_step`; stage 0 sets them), f_k = F^b_d − F^b_d(0) from ``loads`` (nb×5)
+    at where[s] = (b, d)."""
     for s in range(sens.shape[0]):
         force = loads[where[s, 0], where[s, 1]] - sens[s, H_F0]
-        dx[k, s] = hv[k, s]
-        dv[k, s] = (force * sens[s, H_INV_MASS] - sens[s, H_OMEGA2] * hx[k, s]
-                    - sens[s, H_2ZW] * hv[k, s])
-
-
-@njit(**JIT, fastmath=FASTMATH, inline="always")
-def _housing_predict(hx, hv, k, c, dx, dv):
-    """The housings' stage state k: hx[k] = hx[0] + c dx[k − 1], hv[k] likewise."""
-    for s in range(hx.shape[1]):
-        hx[k, s] = hx[0, s] + c * dx[k - 1, s]
-        hv[k, s] = hv[0, s] + c * dv[k - 1, s]
+        wx = sens[s, H_FORCING + 2 * k] * force
+        wv = sens[s, H_FORCING + 2 * k + 1] * force
+        gx[s] = wx if k == 0 else gx[s] + wx
+        gv[s] = wv if k == 0 else gv[s] + wv
 
 
 @njit(**JIT, fastmath=FASTMATH, inline="always")
@@ -274,21 +295,20 @@ def _predict(out_x, out_v, x, v, c, dx, dv):
 
 @njit(**JIT, fastmath=FASTMATH, inline="always")
 def _stage(restoring, k, c, q, qd, vq, aq, qs, qds, acc, trig, rates, sv, params, rings,
-           offsets, preload, tmat, work, mats, loads, sens, where, hx, hv, dx, dv):
+           offsets, preload, tmat, work, mats, loads, sens, where, gx, gv):
     """RK4 stage k (1…3) at the angles ``trig``: the rotor at (qs, qds) = (q + c vq,
-    q̇ + c aq), its q̈ into ``acc``; the housings at hx[0] + c dx[k − 1], hv[0] + c dv[k − 1],
-    their derivatives into dx[k], dv[k] (see :func:`_rhs`, :func:`_housing`)."""
+    q̇ + c aq), its q̈ into ``acc``; its bearing loads into the housings' step (gx, gv; see
+    :func:`_rhs`, :func:`_housing_forcing`)."""
     _predict(qs, qds, q, qd, c, vq, aq)
-    _housing_predict(hx, hv, k, c, dx, dv)
     _rhs(restoring, qs, qds, trig, rates, sv, params, rings, offsets, preload, tmat, work, mats,
          loads, acc)
-    _housing(sens, where, loads, hx, hv, k, dx, dv)
+    _housing_forcing(sens, where, loads, k, gx, gv)
 
 
 @njit(**JIT, fastmath=FASTMATH, inline="always")
-def _integrate(restoring, state, t0, phi0, h, steps_per_sample, rates, sv, params, rings,
-               preload, tmat, work, fd, offsets, slip, cage_phase, sens, housing, out_t, out_q,
-               out_qd, out_qdd, out_loads, out_acc, every, first, out_k, out_d):
+def _integrate(restoring, offsets_of, state, t0, phi0, h, steps_per_sample, rates, sv, params,
+               rings, preload, tmat, work, fd, offsets, slip, cage_phase, sens, housing, out_t,
+               out_q, out_qd, out_qdd, out_loads, out_acc, every, first, out_k, out_d):
     """Advance ``state`` (10: q, q̇; updated in place) by len(out_t) samples of
     ``steps_per_sample`` RK4 steps of h seconds from time t0 and shaft angle φs = phi0.
 
@@ -297,12 +317,14 @@ def _integrate(restoring, state, t0, phi0, h, steps_per_sample, rates, sv, param
     stages are written out: no array views are made in the loop. K^cg and D^cg are written to
     out_k, out_d at the samples whose global index (first + i) is a multiple of ``every`` (> 0).
 
-    Faults: before each stage the faulted bearings' ball offsets (``fd``, see
-    :func:`.kernel.fault_offsets`) are set in ``offsets``. Cage slip: ``slip`` (n_samples × nb,
+    Faults: before each stage the faulted bearings' ball offsets (``fd``; ``offsets_of``:
+    :func:`.kernel.fault_offsets` or, for race spalls alone, :func:`.kernel.race_spall_offsets`,
+    chosen at compile time) are set in ``offsets``. Cage slip: ``slip`` (n_samples × nb,
     or 0 rows for none) is each cage's speed fraction ε over sample i, the cage turning at
     Ωc (1 + ε) within it; ``cage_phase`` (nb, rad, updated) the angle slip has added. Housing
     sensors: ``sens`` (n_s × H_N), ``housing`` (n_s × 2: x_h, ẋ_h, updated) integrated in the
-    same RK4 stages, driven by the bearing loads of each stage; out_acc (n × n_s) gets ẍ_h.
+    same RK4 stages, driven by the bearing loads of each stage; out_acc (n × n_s), holding
+    standard normal draws on entry, gets ẍ_h plus the sensor's noise rms times them.
     On a failure ``state`` is the last good state, at the returned time (the start of the
     failing step). Returns (status, samples completed, time of the failure or end, ball
     deformation).
@@ -339,16 +361,14 @@ def _integrate(restoring, state, t0, phi0, h, steps_per_sample, rates, sv, param
     a2 = np.empty(5)
     a3 = np.empty(5)
     a4 = np.empty(5)
-    hx = np.empty((4, ns))  # housing stages: positions, velocities (row 0: the state) ...
-    hv = np.empty((4, ns))
-    hx[0] = housing[:, 0]
-    hv[0] = housing[:, 1]
+    hx = housing[:, 0].copy()  # the housings' x_h, ẋ_h
+    hv = housing[:, 1].copy()
     where = np.empty((ns, 2), dtype=np.int64)  # each sensor's load component (b, d)
     for m in range(ns):
         where[m, 0] = int(sens[m, H_BEARING])
         where[m, 1] = int(sens[m, H_DIRECTION])
-    dx = np.empty((4, ns))
-    dv = np.empty((4, ns))
+    gx = np.empty(ns)  # the housings' step: Σ_k Γ_k f_k (housing_step)
+    gv = np.empty(ns)
     maxdef = sv[S_MAXDEF]
     n_samples = out_t.shape[0]
     sixth = h / 6.0
@@ -370,13 +390,13 @@ def _integrate(restoring, state, t0, phi0, h, steps_per_sample, rates, sv, param
             if k == 0:
                 _angles(phi, sv, params, cage_phase, trig_a, cage)
                 if faulted and i == 0:  # else the offsets of the last stage, at this time
-                    all_fault_offsets(params, rings, fd, offsets, trig_a, cage, rates_now, 0.0,
-                                      phi, t)
+                    bearing_offsets(offsets_of, params, rings, fd, offsets, trig_a, cage,
+                                    rates_now, 0.0, phi, t)
             else:
                 _copy_angles(trig_c, trig_a)
             _rhs(restoring, q, qd, trig_a, rates_now, sv, params, rings, offsets, preload, tmat,
                  work, mats, loads, a1)
-            _housing(sens, where, loads, hx, hv, 0, dx, dv)
+            _housing_forcing(sens, where, loads, 0, gx, gv)
             dmax = _max_deformation(params, work)
             if k == 0:
                 out_t[i] = t
@@ -387,8 +407,11 @@ def _integrate(restoring, state, t0, phi0, h, steps_per_sample, rates, sv, param
                 for b in range(nb):
                     for m in range(5):
                         out_loads[i, b, m] = loads[b, m]
-                for m in range(ns):
-                    out_acc[i, m] = dv[0, m]
+                for m in range(ns):  # ẍ_h = (F^b_d − F^b_d(0))/m_h − ω_h² x_h − 2ζ_h ω_h ẋ_h
+                    out_acc[i, m] = ((loads[where[m, 0], where[m, 1]] - sens[m, H_F0])
+                                     * sens[m, H_INV_MASS] - sens[m, H_OMEGA2] * hx[m]
+                                     - sens[m, H_2ZW] * hv[m]
+                                     + sens[m, H_NOISE] * out_acc[i, m])
                 if every > 0 and (first + i) % every == 0:
                     _matrices_at(q, trig_a, sv, params, rings, offsets, tmat, work, kout, dout)
                     for m in range(5):
@@ -399,26 +422,24 @@ def _integrate(restoring, state, t0, phi0, h, steps_per_sample, rates, sv, param
             if not dmax <= maxdef:
                 state[:5] = q
                 state[5:] = qd
-                housing[:, 0] = hx[0]
-                housing[:, 1] = hv[0]
+                housing[:, 0] = hx
+                housing[:, 1] = hv
                 status = STATUS_CRUSHED if dmax > maxdef else STATUS_NONFINITE
                 return status, i + (k > 0), t, dmax
             _rotate(trig_a, rot, trig_b)
             _rotate(trig_b, rot, trig_c)
             if faulted:
-                all_fault_offsets(params, rings, fd, offsets, trig_b, cage, rates_now,
-                                  (k + 0.5) * h, phi + omega * half, t + half)
+                bearing_offsets(offsets_of, params, rings, fd, offsets, trig_b, cage,
+                                rates_now, (k + 0.5) * h, phi + omega * half, t + half)
             _stage(restoring, 1, half, q, qd, qd, a1, q2, qd2, a2, trig_b, rates_now, sv,
-                   params, rings, offsets, preload, tmat, work, mats, loads, sens, where, hx, hv,
-                   dx, dv)
+                   params, rings, offsets, preload, tmat, work, mats, loads, sens, where, gx, gv)
             _stage(restoring, 2, half, q, qd, qd2, a2, q3, qd3, a3, trig_b, rates_now, sv,
-                   params, rings, offsets, preload, tmat, work, mats, loads, sens, where, hx, hv,
-                   dx, dv)
+                   params, rings, offsets, preload, tmat, work, mats, loads, sens, where, gx, gv)
             if faulted:
-                all_fault_offsets(params, rings, fd, offsets, trig_c, cage, rates_now,
-                                  (k + 1.0) * h, phi + omega * h, t + h)
+                bearing_offsets(offsets_of, params, rings, fd, offsets, trig_c, cage,
+                                rates_now, (k + 1.0) * h, phi + omega * h, t + h)
             _stage(restoring, 3, h, q, qd, qd3, a3, q4, qd4, a4, trig_c, rates_now, sv, params,
-                   rings, offsets, preload, tmat, work, mats, loads, sens, where, hx, hv, dx, dv)
+                   rings, offsets, preload, tmat, work, mats, loads, sens, where, gx, gv)
             finite = True
             for m in range(5):  # the new state goes to q2, qd2 first: q, qd stay the last good
                 q2[m] = q[m] + sixth * (qd[m] + 2.0 * qd2[m] + 2.0 * qd3[m] + qd4[m])
@@ -427,23 +448,24 @@ def _integrate(restoring, state, t0, phi0, h, steps_per_sample, rates, sv, param
             if not finite:
                 state[:5] = q
                 state[5:] = qd
-                housing[:, 0] = hx[0]
-                housing[:, 1] = hv[0]
+                housing[:, 0] = hx
+                housing[:, 1] = hv
                 return STATUS_NONFINITE, i + (k > 0), t, dmax
             for m in range(5):
                 q[m] = q2[m]
                 qd[m] = qd2[m]
             for m in range(ns):
-                hx[0, m] += sixth * (dx[0, m] + 2.0 * dx[1, m] + 2.0 * dx[2, m] + dx[3, m])
-                hv[0, m] += sixth * (dv[0, m] + 2.0 * dv[1, m] + 2.0 * dv[2, m] + dv[3, m])
+                x = sens[m, H_STEP] * hx[m] + sens[m, H_STEP + 1] * hv[m] + gx[m]
+                hv[m] = sens[m, H_STEP + 2] * hx[m] + sens[m, H_STEP + 3] * hv[m] + gv[m]
+                hx[m] = x
             step += 1
         if slipping:
             for b in range(nb):
                 cage_phase[b] += params[b, P_CAGE] * omega * slip[i, b] * steps_per_sample * h
     state[:5] = q
     state[5:] = qd
-    housing[:, 0] = hx[0]
-    housing[:, 1] = hv[0]
+    housing[:, 0] = hx
+    housing[:, 1] = hv
     return STATUS_OK, n_samples, t0 + step * h, 0.0
 
 
@@ -452,10 +474,25 @@ def _integrate_nonlinear(state, t0, phi0, h, steps_per_sample, rates, sv, params
                          tmat, work, fd, offsets, slip, cage_phase, sens, housing, out_t, out_q,
                          out_qd, out_qdd, out_loads, out_acc, every, first, out_k, out_d):
     """:func:`_integrate` with the nonlinear ball forces, compiled as one loop."""
-    return _integrate(_nonlinear_load, state, t0, phi0, h, steps_per_sample, rates, sv, params,
-                      rings, preload, tmat, work, fd, offsets, slip, cage_phase, sens, housing,
-                      out_t, out_q, out_qd, out_qdd, out_loads, out_acc, every, first, out_k,
-                      out_d)
+    return _integrate(_nonlinear_load, fault_offsets, state, t0, phi0, h, steps_per_sample,
+                      rates, sv, params, rings, preload, tmat, work, fd, offsets, slip,
+                      cage_phase, sens, housing, out_t, out_q, out_qd, out_qdd, out_loads,
+                      out_acc, every, first, out_k, out_d)
+
+
+@njit(**JIT, fastmath=FASTMATH)
+def _integrate_race_spalls(state, t0, phi0, h, steps_per_sample, rates, sv, params, rings,
+                           preload, tmat, work, fd, offsets, slip, cage_phase, sens, housing,
+                           out_t, out_q, out_qd, out_qdd, out_loads, out_acc, every, first,
+                           out_k, out_d):
+    """:func:`_integrate_nonlinear` when race spalls are the only faults that offset the balls
+    (``FaultTables.race_spalls_only``; any cage slip and sensors): the same results, without
+    the code of the rare faults in every stage, whose register pressure alone slows the
+    stepping loop by about a tenth."""
+    return _integrate(_nonlinear_load, race_spall_offsets, state, t0, phi0, h,
+                      steps_per_sample, rates, sv, params, rings, preload, tmat, work, fd,
+                      offsets, slip, cage_phase, sens, housing, out_t, out_q, out_qd, out_qdd,
+                      out_loads, out_acc, every, first, out_k, out_d)
 
 
 @njit(**JIT, fastmath=FASTMATH)
@@ -464,10 +501,10 @@ def _integrate_quasi_linear(state, t0, phi0, h, steps_per_sample, rates, sv, par
                             out_t, out_q, out_qd, out_qdd, out_loads, out_acc, every, first,
                             out_k, out_d):
     """:func:`_integrate` with the quasi-linear restoring force (Eq 67)."""
-    return _integrate(_quasi_linear_load, state, t0, phi0, h, steps_per_sample, rates, sv,
-                      params, rings, preload, tmat, work, fd, offsets, slip, cage_phase, sens,
-                      housing, out_t, out_q, out_qd, out_qdd, out_loads, out_acc, every, first,
-                      out_k, out_d)
+    return _integrate(_quasi_linear_load, fault_offsets, state, t0, phi0, h, steps_per_sample,
+                      rates, sv, params, rings, preload, tmat, work, fd, offsets, slip,
+                      cage_phase, sens, housing, out_t, out_q, out_qd, out_qdd, out_loads,
+                      out_acc, every, first, out_k, out_d)
 
 
 @njit(**JIT, inline="always")
@@ -542,7 +579,6 @@ class Simulator:
         self.accelerometer_names = tuple(a.name for a in self.accelerometers)
         self._sensors = self._sensor_table()
         self.housing_state = np.zeros((len(self.accelerometers), 2))
-        self._noise_rms = np.array([a.noise_rms for a in self.accelerometers])
         self._noise = np.random.default_rng([seed, 2])
         sv = np.zeros(N_SYS)
         sv[S_INV_M:S_INV_M + 5] = 1.0 / np.diag(r.mass_matrix())
@@ -574,6 +610,7 @@ class Simulator:
         running keeps its state)."""
         self._faults = rotor.faults.data
         self._offsets = rotor.faults.offsets()
+        self._race_spalls_only = rotor.faults.race_spalls_only
         fractions = rotor.faults.cage_slip
         if not np.any(fractions > 0.0):
             self._slip = None
@@ -639,6 +676,11 @@ class Simulator:
             table[i, H_2ZW] = 2.0 * a.damping_ratio * omega
             table[i, H_INV_MASS] = 1.0 / a.mass
             table[i, H_F0] = self._preload[b, d]
+            phi, gamma = housing_step(table[i, H_OMEGA2], table[i, H_2ZW],
+                                      table[i, H_INV_MASS], self.step)
+            table[i, H_STEP:H_STEP + 4] = phi.ravel()
+            table[i, H_FORCING:H_FORCING + 8] = gamma.ravel()
+            table[i, H_NOISE] = a.noise_rms
         return table
 
     # --- state ----------------------------------------------------------------------------
@@ -692,16 +734,16 @@ class Simulator:
                 else np.empty(0, dtype=np.int64))
         k = np.empty((rows.size, 5, 5))
         d = np.empty_like(k)
-        acc = np.empty((n, len(self.accelerometers)))
+        acc = self._noise.standard_normal((n, len(self.accelerometers)))  # the noise draws
         slip = self._slip.next(n) if self._slip is not None else np.zeros((0, nb))
-        status, done, t_end, dmax = self._integrator(
+        integrator = (_integrate_race_spalls if self._race_spalls_only
+                      and self._integrator is _integrate_nonlinear else self._integrator)
+        status, done, t_end, dmax = integrator(
             self.state, self.time, self.shaft_angle, self.step, self.steps_per_sample,
             self._rates, self._sv, self._params, self._rings, self._preload, self._tmat,
             self._work, self._faults, self._offsets, slip, self._cage_phase, self._sensors,
             self.housing_state, t, q, qd, qdd, loads, acc, every, self.sample_index, k, d)
         acc = acc[:done]
-        if self.accelerometers:
-            acc += self._noise.normal(0.0, 1.0, acc.shape) * self._noise_rms
         self.shaft_angle += self._sv[S_OMEGA] * (t_end - self.time)
         self.time = t_end
         self.sample_index += done
