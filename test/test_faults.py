@@ -19,7 +19,7 @@ import pytest
 from scipy import signal
 
 from rotor_bearing_sim.config import BearingFaults, ConfigError, RaceSpall, load_config
-from rotor_bearing_sim.model import Bearing
+from rotor_bearing_sim.model import Bearing, kernel
 from rotor_bearing_sim.model.dynamics import Simulator
 from rotor_bearing_sim.monitoring import band_pass, envelope_spectrum, fault_levels, indicators
 from rotor_bearing_sim.reproduction import fault_runs as runs
@@ -240,3 +240,25 @@ def test_faults_set_while_running_take_effect_at_the_next_sample():
     assert running.speed_rpm == cfg.speed_rpm
     with pytest.raises(ValueError):
         running.set_faults(faulty.with_parameters(**{"bearings.left.preload": 70.0}))
+
+
+def test_a_growing_spall_set_while_running_grows_from_then():
+    """w(t) = width + rate (t − t_set) for the bearing whose faults were set at t_set; a
+    bearing whose faults did not change keeps growing from its own start."""
+    growing = ["bearings.right.faults.outer_race.depth:=2e-5",
+               "bearings.right.faults.outer_race.growth_rate:=1e-3"]
+    sim = Simulator(load_config(None, growing), accelerometers=())
+    sim.run(2560)
+    t_set = sim.time
+    later = load_config(None, growing + runs.spall("outer_race") + [
+        "bearings.left.faults.outer_race.width:=5e-4",
+        "bearings.left.faults.outer_race.growth_rate:=2e-3"])
+    sim.set_faults(later)
+
+    def width(bearing: int, t: float) -> float:
+        row = sim.rotor.faults.spalls[bearing, kernel.SPALL_OUTER]
+        return row[kernel.S_WIDTH] + row[kernel.S_GROWTH] * t
+
+    assert width(0, t_set) == pytest.approx(5e-4)
+    assert width(0, t_set + 0.1) == pytest.approx(5e-4 + 2e-4)
+    assert width(1, t_set) == pytest.approx(1e-3 + 1e-3 * t_set)  # unchanged: since t = 0

@@ -622,16 +622,24 @@ class Simulator:
 
     def set_faults(self, config: SpindleConfig) -> None:
         """Take the bearing faults (``bearings.<name>.faults``) of ``config`` from the next
-        sample on; the state, time and angles run on. ValueError if its bearings differ in
-        more than their faults."""
+        sample on; the state, time and angles run on. A growing spall of a bearing whose faults
+        change grows from now on (its width is ``width`` at the current time); the others keep
+        growing as they did. ValueError if the bearings differ in more than their faults."""
         def healthy(c: SpindleConfig) -> tuple:
             return tuple(replace(b, faults=BearingFaults()) for b in c.bearings)
 
         if healthy(config) != healthy(self.config):
             raise ValueError("set_faults: the bearings differ in more than their faults")
+        before, spalls = self.config.bearings, self._faults[2]
         self.config = replace(self.config, bearings=config.bearings)
         self.rotor = Rotor(self.config)
         self._use_faults(self.rotor)
+        for i, (old, new) in enumerate(zip(before, config.bearings)):
+            if old.faults == new.faults:
+                self._faults[2][i] = spalls[i]
+            else:  # w(t) = width + rate (t − now)
+                self._faults[2][i, :, kernel.S_WIDTH] -= (self._faults[2][i, :, kernel.S_GROWTH]
+                                                         * self.time)
 
     # --- inputs ---------------------------------------------------------------------------
     @property
