@@ -6,7 +6,7 @@ time; prints figures.
    between its sensors' turns), ms per sensor.
 2. The node: CPU % of one core over ``--seconds`` (its user + system time from
    /proc/<pid>/stat), the twin at real-time factor 1 in another process, the default window
-   (2 s), update period (1 s) and ``band_updates`` (8). Target: at most 10 % of a core.
+   (2 s), update period (1 s) and ``band_updates`` (16). Target: at most 10 % of a core.
 
 The machine's load average is printed with the figures: on a shared machine every figure is
 higher than on an idle one. This process relays the twin's ``spindle_config`` (adding the

@@ -41,7 +41,7 @@ PARAMETERS: tuple[ParamSpec, ...] = (
               low_open=True),
     ParamSpec("window_s", float, 2.0, "s", "length of the signal analysed at each update",
               0.0, 3600.0, low_open=True),
-    ParamSpec("band_updates", int, 8, "", "each sensor's demodulation band is chosen anew by "
+    ParamSpec("band_updates", int, 16, "", "each sensor's demodulation band is chosen anew by "
               "the Fast Kurtogram every this many updates (the sensors take turns: with 4, "
               "one every other update), whenever its window restarts and when the raw signal "
               "changes (RMS ×2, kurtosis ±1); 1 = every update, "
@@ -129,7 +129,7 @@ class MonitorConfig:
     config_topic: str = "spindle_config"
     update_period: float = 1.0
     window_s: float = 2.0
-    band_updates: int = 8
+    band_updates: int = 16
     spectrum_max_hz: float = 0.0
     settings: Settings = field(default_factory=Settings)
     bearings: tuple[OrderBearing, ...] = ()
