@@ -231,13 +231,22 @@ def test_resume_after_the_driver_is_killed_computes_only_the_missing(local_run, 
     assert all(np.array_equal(a[c]["accelerometers"], b[c]["accelerometers"]) for c in a)
 
 
+def _driver(tmp_path: Path, out: Path) -> subprocess.Popen:
+    """spindle_dataset on the small study, one worker, stderr piped (text)."""
+    return subprocess.Popen([str(BIN / "spindle_dataset"), str(write_study(tmp_path)), "--out",
+                             str(out), "--workers", "1"], stderr=subprocess.PIPE, text=True)
+
+
+def _first_case_done(out: Path) -> None:
+    wait_until(lambda: out.exists() and bool(list((out / store.CASES).glob("*.json"))),
+               "the first finished case")
+
+
 def test_a_killed_worker_stops_the_study_and_resume_finishes_it(tmp_path):
     out = tmp_path / "out"
-    proc = subprocess.Popen([str(BIN / "spindle_dataset"), str(write_study(tmp_path)), "--out",
-                             str(out), "--workers", "1"], stderr=subprocess.PIPE, text=True)
+    proc = _driver(tmp_path, out)
     try:
-        wait_until(lambda: out.exists() and bool(list((out / store.CASES).glob("*.json"))),
-                   "the first finished case")
+        _first_case_done(out)
         pool = [p for p in psutil.Process(proc.pid).children()
                 if "resource_tracker" not in " ".join(p.cmdline())]
         assert len(pool) == 1
@@ -263,11 +272,9 @@ def test_resume_reports_what_was_done_before(local_run, capsys):
 
 def test_sigint_stops_keeping_the_finished_cases(tmp_path):
     out = tmp_path / "out"
-    proc = subprocess.Popen([str(BIN / "spindle_dataset"), str(write_study(tmp_path)), "--out",
-                             str(out), "--workers", "1"], stderr=subprocess.PIPE, text=True)
+    proc = _driver(tmp_path, out)
     try:
-        wait_until(lambda: out.exists() and bool(list((out / store.CASES).glob("*.json"))),
-                   "the first finished case")
+        _first_case_done(out)
         workers = [p.pid for p in psutil.Process(proc.pid).children(recursive=True)]
         proc.send_signal(signal.SIGINT)
         _, err = proc.communicate(timeout=60)
