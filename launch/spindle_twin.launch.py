@@ -7,7 +7,7 @@ README)::
 
 The nodes read ``params_file`` (its ``spindle_sim:``, ``spindle_monitor:`` and
 ``mcap_recorder:`` sections, or ``/**``); the default is the shipped grinding spindle. The
-recorder records the twin's topics (/diagnostics with the monitor's statuses among them); the
+recorder records the twin's topics and the monitor's (its statuses on /diagnostics); the
 twin holds its time at 0 until each of its topics has ``wait_for_subscribers`` subscribers
 (default 1: the recorder's), so the recording starts at t = 0. Set it to 0 if the recorder's
 ``topics`` leave some of the twin's topics out. ``monitor:=false`` leaves the condition

@@ -38,11 +38,9 @@ from ..interface import (
     ACCELERATION_COLUMNS,
     CLOCK,
     DIAGNOSTICS,
-    MONITOR_TOPICS,
     POSE,
     POSE_COLUMNS,
     STIFFNESS_COLUMNS,
-    TWIN_TOPICS,
 )
 from ..logs import LogError
 from . import common
@@ -280,10 +278,9 @@ def _record(args, cfg: SpindleConfig, log: str, watcher: Watcher) -> float | Non
                                      delete=False) as f:
         f.write(to_yaml(cfg))  # the effective configuration, overrides included
         params_file = f.name
-    topics = "[" + ",".join((*TWIN_TOPICS, *MONITOR_TOPICS)) + "]"
     nodes: list[subprocess.Popen] = []
     try:
-        recorder = _start(_node("mcap_recorder", "", f"output:={log}", f"topics:={topics}"))
+        recorder = _start(_node("mcap_recorder", "", f"output:={log}"))  # its default topics
         nodes.append(recorder)
         monitor = _start(_node(MONITOR, "", f"update_period:={UPDATE_S}",
                                f"window_s:={WINDOW_S}"))

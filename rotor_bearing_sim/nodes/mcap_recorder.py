@@ -22,15 +22,16 @@ from functools import partial
 from rclpy.clock import Clock, ClockType
 from std_srvs.srv import Trigger
 
-from ..interface import TWIN_TOPICS
+from ..interface import MONITOR_TOPICS, TWIN_TOPICS
 from ..recording.writer import COMPRESSIONS, Recording, default_output
 from ..schema import ParamSpec
 from .qos import message_type, offered_qos, subscription_qos, type_hash
 from .runtime import StoppableNode, bad_parameter, rcl_reason, run, usage
 
 NODE_NAME = "mcap_recorder"
-#: the twin's topics (relative: resolved in the recorder's namespace), then its inputs and globals
-DEFAULT_TOPICS = TWIN_TOPICS
+#: the twin's topics (relative: resolved in the recorder's namespace), its inputs and globals,
+#: and the condition monitor's
+DEFAULT_TOPICS = TWIN_TOPICS + MONITOR_TOPICS
 ALL_TOPICS = "*"
 #: subscription history (messages queued per topic while the recorder is busy)
 QUEUE_DEPTH = 1000
