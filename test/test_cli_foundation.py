@@ -268,3 +268,33 @@ def test_spindle_simulate_stopped_by_sigterm_leaves_no_partial_file(tmp_path):
 def test_help(name):
     res = cli(name, "--help")
     assert res.returncode == 0 and "usage:" in res.stdout and "--config" in res.stdout
+
+
+def test_a_signal_lost_in_a_c_callback_still_stops_the_run():
+    """SIGTERM handled while C code calls back into Python (as numba's compiler does through
+    llvmlite) raises into the callback, where ctypes only prints it: run() still exits 143,
+    and check_signals() raises for the loops that call it."""
+    import ctypes
+
+    from rotor_bearing_sim.cli import common
+
+    steps = []
+
+    @ctypes.CFUNCTYPE(None)
+    def callback():
+        os.kill(os.getpid(), signal.SIGTERM)
+        for _ in range(100000):  # the handler runs here, between bytecodes
+            pass
+
+    def body():
+        callback()
+        steps.append("after the callback")  # the exception did not reach us
+        try:
+            common.check_signals()
+        except common.Terminated:
+            steps.append("check_signals raised")
+            raise
+        return 0
+
+    assert common.run("prog", body) == 128 + signal.SIGTERM
+    assert steps == ["after the callback", "check_signals raised"]

@@ -167,8 +167,29 @@ class Terminated(BaseException):
     half-written files are removed."""
 
 
+#: signals received during :func:`run` (their exception may have been swallowed: a signal
+#: handled while C code calls back into Python, as numba's compiler does, raises into that
+#: callback, which only prints it)
+_received: list[int] = []
+
+
 def _terminate(signum, frame):
+    _received.append(signum)
     raise Terminated()
+
+
+def _interrupt(signum, frame):
+    _received.append(signum)
+    raise KeyboardInterrupt()
+
+
+def check_signals() -> None:
+    """Raise what a SIGINT or SIGTERM received during :func:`run` should have raised, in case
+    its exception was lost in a C callback; long loops call it between their steps."""
+    if signal.SIGTERM in _received:
+        raise Terminated()
+    if signal.SIGINT in _received:
+        raise KeyboardInterrupt()
 
 
 def run(prog: str, body: Callable[[], int | None], errors: Sequence[type] = (),
@@ -178,9 +199,16 @@ def run(prog: str, body: Callable[[], int | None], errors: Sequence[type] = (),
     equilibrium) one line and exit code 1. Ctrl-C exits 130, SIGTERM 143 (the usual 128 + the
     signal number), a closed pipe 0, all without a traceback."""
     main_thread = threading.current_thread() is threading.main_thread()
-    previous = signal.signal(signal.SIGTERM, _terminate) if main_thread else None
+    previous = {}
+    if main_thread:
+        _received.clear()
+        previous = {signal.SIGTERM: signal.signal(signal.SIGTERM, _terminate)}
+        if signal.getsignal(signal.SIGINT) is signal.default_int_handler:
+            previous[signal.SIGINT] = signal.signal(signal.SIGINT, _interrupt)
     try:
-        return body() or 0
+        code = body() or 0
+        check_signals()  # a stop request swallowed on the way: the run was still interrupted
+        return code
     except tuple(failures) as e:
         print(f"{prog}: error: {e}", file=sys.stderr)
         return EXIT_FAILURE
@@ -195,5 +223,5 @@ def run(prog: str, body: Callable[[], int | None], errors: Sequence[type] = (),
         os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
         return 0
     finally:
-        if main_thread:
-            signal.signal(signal.SIGTERM, previous)
+        for signum, handler in previous.items():
+            signal.signal(signum, handler)

@@ -28,6 +28,7 @@ from ..model import EquilibriumError
 from ..model.dynamics import DivergenceError, Simulator
 from .common import (
     UsageError,
+    check_signals,
     config_from_args,
     output_file,
     parser,
@@ -117,6 +118,7 @@ def simulate(cfg: SpindleConfig, n: int, matrices_every: int = 0
     start = time.perf_counter()
     sim = Simulator(cfg)
     sim.run(0, matrices_every)  # compiles or loads the integrator; advances nothing
+    check_signals()  # a signal during the compilation
     setup = time.perf_counter() - start
     nb = len(sim.rotor.bearings)
     out = {"t": np.empty(n), "q": np.empty((n, 5)), "qd": np.empty((n, 5)),
@@ -132,6 +134,7 @@ def simulate(cfg: SpindleConfig, n: int, matrices_every: int = 0
     done = rows = 0
     try:
         while done < n:
+            check_signals()
             s = sim.run(min(batch, n - done), matrices_every)
             k = len(s.t)
             for key in ("t", "q", "qd", "qdd", "bearing_loads", "accelerometers"):
