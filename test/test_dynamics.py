@@ -18,7 +18,7 @@ import pytest
 from scipy.integrate import solve_ivp
 
 from rotor_bearing_sim.config import ConfigError, config_from_yaml, load_config, shipped_config
-from rotor_bearing_sim.model import shaft_speed, spectra
+from rotor_bearing_sim.model import dynamics, shaft_speed, spectra
 from rotor_bearing_sim.model.dynamics import DivergenceError, Simulator
 
 REPO = Path(__file__).resolve().parent.parent
@@ -129,8 +129,9 @@ def test_the_loop_compiled_for_race_spalls_gives_the_general_fault_kernels_run()
     runs = []
     for specialised in (True, False):
         sim = simulator(*faults, wrench=CUTTING)
-        assert sim._race_spalls_only
-        sim._race_spalls_only = specialised
+        assert sim._integrator is dynamics._integrate_race_spalls
+        if not specialised:
+            sim._integrator = dynamics._integrate_nonlinear
         runs.append(sim.run(3000, matrices_every=500))
     healthy = simulator(wrench=CUTTING).run(3000)
     for key in ("q", "bearing_loads", "accelerometers", "stiffness"):

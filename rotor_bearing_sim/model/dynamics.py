@@ -583,7 +583,6 @@ class Simulator:
         sv = np.zeros(N_SYS)
         sv[S_INV_M:S_INV_M + 5] = 1.0 / np.diag(r.mass_matrix())
         quasi = config.model.contact_model == "quasi_linear"
-        self._integrator = _integrate_quasi_linear if quasi else _integrate_nonlinear
         self._derivative = _derivative_quasi_linear if quasi else _derivative_nonlinear
         sv[S_CAGE] = config.model.cage_rotation
         sv[S_DIAG] = config.model.coupling == "diagonal"
@@ -607,10 +606,16 @@ class Simulator:
 
     def _use_faults(self, rotor: Rotor) -> None:
         """The fault tables and cage slip of ``rotor``'s bearings (a slip process already
-        running keeps its state)."""
+        running keeps its state), and the stepping loop for them: the nonlinear model with
+        race spalls alone takes the loop compiled without the rare faults' code."""
         self._faults = rotor.faults.data
         self._offsets = rotor.faults.offsets()
-        self._race_spalls_only = rotor.faults.race_spalls_only
+        if self.config.model.contact_model == "quasi_linear":
+            self._integrator = _integrate_quasi_linear
+        elif rotor.faults.race_spalls_only:
+            self._integrator = _integrate_race_spalls
+        else:
+            self._integrator = _integrate_nonlinear
         fractions = rotor.faults.cage_slip
         if not np.any(fractions > 0.0):
             self._slip = None
@@ -744,9 +749,7 @@ class Simulator:
         d = np.empty_like(k)
         acc = self._noise.standard_normal((n, len(self.accelerometers)))  # the noise draws
         slip = self._slip.next(n) if self._slip is not None else np.zeros((0, nb))
-        integrator = (_integrate_race_spalls if self._race_spalls_only
-                      and self._integrator is _integrate_nonlinear else self._integrator)
-        status, done, t_end, dmax = integrator(
+        status, done, t_end, dmax = self._integrator(
             self.state, self.time, self.shaft_angle, self.step, self.steps_per_sample,
             self._rates, self._sv, self._params, self._rings, self._preload, self._tmat,
             self._work, self._faults, self._offsets, slip, self._cage_phase, self._sensors,

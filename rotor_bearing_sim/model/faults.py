@@ -149,7 +149,7 @@ class CageSlip:
         return out
 
 
-@njit(cache=True)
+@njit(**kernel.JIT)
 def _low_pass(white, a, gain, fractions, last):
     """white[i] ← fractions · u_i in place, u_i = a u_{i−1} + gain · white[i] from u_{−1} =
     last (updated to the last u): the first-order low-pass of :class:`CageSlip`."""
