@@ -20,17 +20,31 @@ export NUMBA_CACHE_DIR ?= $(CURDIR)/.numba_cache/$(MODEL_HASH)
 DURATION ?= 10
 OUT      ?= demo_output
 
-.PHONY: setup demo test bench soak reproduce clean
+.PHONY: setup demo test bench soak reproduce clean constraints
 
 setup: $(STAMP)
 
-$(STAMP): setup.py requirements/ros-pypi.txt requirements/test.txt requirements/dataset.txt
+# The test environment is pinned: requirements/constraints.txt holds the versions the suite last
+# passed with. `make constraints` re-resolves the ranges in a scratch venv and rewrites it.
+REQUIREMENTS = -r requirements/ros-pypi.txt -r requirements/test.txt -r requirements/dataset.txt
+
+$(STAMP): setup.py requirements/ros-pypi.txt requirements/test.txt requirements/dataset.txt \
+		requirements/constraints.txt
 	$(PYTHON) -m venv $(VENV)
 	$(BIN)/pip install -q --upgrade pip
-	$(BIN)/pip install -q -r requirements/ros-pypi.txt -r requirements/test.txt \
-		-r requirements/dataset.txt
-	$(BIN)/pip install -q -e . --config-settings editable_mode=compat
+	$(BIN)/pip install -q -c requirements/constraints.txt $(REQUIREMENTS)
+	$(BIN)/pip install -q -c requirements/constraints.txt -e . --config-settings editable_mode=compat
 	touch $(STAMP)
+
+constraints:
+	rm -rf .venv-constraints
+	$(PYTHON) -m venv .venv-constraints
+	.venv-constraints/bin/pip install -q $(REQUIREMENTS) -e .
+	{ sed -n '1,2p' requirements/constraints.txt; \
+	  .venv-constraints/bin/pip freeze --exclude-editable | grep -vE '^(pip|setuptools|wheel)=='; \
+	} > requirements/constraints.txt.new
+	mv requirements/constraints.txt.new requirements/constraints.txt
+	rm -rf .venv-constraints
 
 demo: $(STAMP)
 	$(BIN)/spindle_demo --duration $(DURATION) --out $(OUT)

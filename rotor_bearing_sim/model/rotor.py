@@ -120,7 +120,8 @@ class Rotor:
     def assemble(self, per_bearing: np.ndarray, coupling: str = "full") -> np.ndarray:
         """Σ_b T_bᵀ X_b T_b (Eqs 53, 66) from per-bearing 5×5 matrices; 'diagonal' keeps only
         the diagonal of the sum (K_inc, D_inc)."""
-        total = sum(t.T @ x @ t for t, x in zip(self.transformations, per_bearing))
+        t = self.transformations
+        total = (t.transpose(0, 2, 1) @ per_bearing @ t).sum(axis=0)
         return np.diag(np.diag(total)) if coupling == "diagonal" else total
 
     def stiffness_matrix(self, q: ArrayLike, shaft_angle: float = 0.0, coupling: str = "full"
