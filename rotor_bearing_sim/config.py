@@ -197,6 +197,10 @@ class BearingFaults:
         return self != BearingFaults()
 
 
+#: the parts of a bearing that can carry a spall: the Spall fields of BearingFaults, in order
+SPALL_PARTS = tuple(f.name for f in fields(BearingFaults) if isinstance(f.default, Spall))
+
+
 def _spall_specs(part: str, what: str, default: Spall) -> Iterator[ParamSpec]:
     key = f"faults.{part}."
     if isinstance(default, RaceSpall):
@@ -279,7 +283,7 @@ def _bearing_faults(vals: Mapping[str, Any], bearing: str, ball_count: int) -> B
     if faults.ball.index > ball_count:
         raise ConfigError(f"parameter '{key}.ball.index' = {faults.ball.index!r}: must be in "
                           f"[1, {ball_count}] (ball_count)")
-    for part in ("outer_race", "inner_race", "ball"):
+    for part in SPALL_PARTS:
         s = getattr(faults, part)
         if 0.0 < s.max_width < s.width:
             raise ConfigError(f"parameter '{key}.{part}.max_width' = {s.max_width!r}: must be "

@@ -14,10 +14,11 @@ decoder's).
 from __future__ import annotations
 
 import array
+from typing import Mapping
 
 import numpy as np
 
-from .config import DOF_NAMES, LOAD_NAMES, BearingFaults
+from .config import DOF_NAMES, LOAD_NAMES, SPALL_PARTS, BearingFaults
 
 # --- topics (relative names: namespaces and remapping apply) ---------------------------------
 POSE = "mass_center/pose"
@@ -122,19 +123,18 @@ def _length(metres: float) -> str:
     return f"{metres * 1e3:.3g} mm" if abs(metres) >= 1e-4 else f"{metres * 1e6:.3g} µm"
 
 
-def fault_summary(faults: BearingFaults, time: float = 0.0) -> str:
+def fault_summary(faults: BearingFaults, widths: Mapping[str, float] | None = None) -> str:
     """One bearing's simulated faults as the twin's ``/diagnostics`` value ``faults.<bearing>``
     states them, joined by '; ' (e.g. ``outer race spall 1 mm × 20 µm at 270°``: arc width ×
-    depth at the centre angle); a growing spall with its width at simulation time ``time``
-    (s). '' for a healthy bearing."""
+    depth at the centre angle); ``widths`` the spalls' arc widths now by part (m; a growing
+    spall's, as ``Simulator.spall_sizes`` gives them), default the configured widths. '' for
+    a healthy bearing."""
     out = []
-    for part in ("outer_race", "inner_race", "ball"):
+    for part in SPALL_PARTS:
         spall = getattr(faults, part)
         if not spall.active:
             continue
-        width = spall.width + spall.growth_rate * time
-        if spall.max_width > 0.0:
-            width = min(width, spall.max_width)
+        width = spall.width if widths is None else widths[part]
         size = f"spall {_length(width)} × {_length(spall.depth)}"
         if part == "ball":
             text = f"ball {spall.index} {size}"

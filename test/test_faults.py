@@ -18,7 +18,13 @@ import numpy as np
 import pytest
 from scipy import signal
 
-from rotor_bearing_sim.config import BearingFaults, ConfigError, RaceSpall, load_config
+from rotor_bearing_sim.config import (
+    SPALL_PARTS,
+    BearingFaults,
+    ConfigError,
+    RaceSpall,
+    load_config,
+)
 from rotor_bearing_sim.model import Bearing, kernel
 from rotor_bearing_sim.model.dynamics import Simulator
 from rotor_bearing_sim.monitoring import band_pass, envelope_spectrum, fault_levels, indicators
@@ -218,11 +224,64 @@ def test_spall_depth_is_limited_by_the_ball_and_follows_its_profile():
     assert spall_depth_at(0.51 * w, width=w, depth=5e-6, position_deg=250.0)[0] == 0.0
 
 
+def test_the_spall_parts_are_the_kernels_rows():
+    assert [SPALL_PARTS[k] for k in (kernel.PART_OUTER_RACE, kernel.PART_INNER_RACE,
+                                     kernel.PART_BALL)] == ["outer_race", "inner_race", "ball"]
+
+
 def test_spall_width_grows_at_its_rate_up_to_its_limit():
     spall = {"width": 1e-3, "depth": 5e-6, "position_deg": 270.0, "growth_rate": 5e-4}
     assert spall_depth_at(0.6e-3, 0.0, **spall)[0] == 0.0  # outside w/2 = 0.5 mm
     assert spall_depth_at(0.6e-3, 1.0, **spall)[0] == 5e-6  # w = 1.5 mm after 1 s
     assert spall_depth_at(0.6e-3, 1.0, max_width=1.1e-3, **spall)[0] == 0.0
+
+
+# --- the same physics whichever way a fault arrives -------------------------------------------
+EVERY_FAULT_KIND = {
+    "outer race spall": runs.spall("outer_race") + [
+        "bearings.left.faults.outer_race.position_deg:=0.0"],  # under ball 1 at ψc = 0
+    "inner race spall": runs.spall("inner_race"),
+    "ball spall": runs.spall("ball"),
+    "half-sine growing spall": runs.spall("outer_race", width=5e-4) + [
+        "bearings.left.faults.outer_race.profile:=half_sine",
+        "bearings.left.faults.outer_race.growth_rate:=0.02",
+        "bearings.left.faults.outer_race.max_width:=1.5e-3"],
+    "outer waviness": runs.waviness("outer", 17),
+    "inner waviness": runs.waviness("inner", 15),
+    "ball diameter deviations": ["bearings.right.faults.ball_diameter_deviations:="
+                                 f"{[2e-6 * math.cos(j) for j in range(16)]}"],
+    "drawn ball diameters": ["bearings.left.faults.ball_diameter_std:=1e-6"],
+    "cage slip": SLIP,
+    "all at once": runs.spall("outer_race") + runs.spall("inner_race", "right")
+    + runs.waviness("inner", 15) + ["bearings.right.faults.ball_diameter_std:=1e-6"] + SLIP,
+}
+
+
+@pytest.mark.parametrize("kind", EVERY_FAULT_KIND)
+def test_the_preload_reaction_is_the_healthy_bearings(kind):
+    """F^b(0) = (0, 0, preload, 0, 0) of each bearing whatever its faults (CONVENTIONS.md: the
+    preload reaction is balanced inside the bearing arrangement): the axial preload on the
+    outer ring, no radial force or moment."""
+    for b in load_config(None, EVERY_FAULT_KIND[kind]).bearings:
+        np.testing.assert_allclose(Bearing(b).preload_load(), [0.0, 0.0, b.preload, 0.0, 0.0],
+                                   rtol=0.0, atol=1e-9 * b.preload)
+
+
+@pytest.mark.parametrize("kind", EVERY_FAULT_KIND)
+def test_a_fault_from_the_start_is_the_fault_set_at_the_start(kind):
+    """Simulator(faulty) and Simulator(healthy).set_faults(faulty) are one run: the same state,
+    bearing loads and accelerometer readings over 20 ms at 1000 rpm, and the same matrices."""
+    faulty = load_config(None, EVERY_FAULT_KIND[kind])
+    started = Simulator(faulty)
+    given = Simulator(load_config())
+    given.set_faults(faulty)
+    np.testing.assert_array_equal(started.state, given.state)
+    np.testing.assert_array_equal(started.housing_state, given.housing_state)
+    a, b = started.run(512, matrices_every=64), given.run(512, matrices_every=64)
+    for key in ("q", "qd", "bearing_loads", "accelerometers", "stiffness", "damping"):
+        x, y = getattr(a, key), getattr(b, key)
+        np.testing.assert_allclose(x, y, rtol=0.0, atol=1e-13 * np.max(np.abs(x)), err_msg=key)
+    np.testing.assert_array_equal(started.equilibrium, given.equilibrium)
 
 
 def test_faults_set_while_running_take_effect_at_the_next_sample():
@@ -255,10 +314,10 @@ def test_a_growing_spall_set_while_running_grows_from_then():
         "bearings.left.faults.outer_race.growth_rate:=2e-3"])
     sim.set_faults(later)
 
-    def width(bearing: int, t: float) -> float:
-        row = sim.rotor.faults.spalls[bearing, kernel.SPALL_OUTER]
-        return row[kernel.S_WIDTH] + row[kernel.S_GROWTH] * t
-
-    assert width(0, t_set) == pytest.approx(5e-4)
-    assert width(0, t_set + 0.1) == pytest.approx(5e-4 + 2e-4)
-    assert width(1, t_set) == pytest.approx(1e-3 + 1e-3 * t_set)  # unchanged: since t = 0
+    assert sim.spall_widths("left")["outer_race"] == pytest.approx(5e-4)
+    assert sim.spall_widths("right")["outer_race"] == pytest.approx(1e-3 + 1e-3 * t_set)
+    sim.run(2560)
+    assert sim.time == pytest.approx(t_set + 0.1)
+    assert sim.spall_widths("left")["outer_race"] == pytest.approx(5e-4 + 2e-4)
+    assert sim.spall_widths("right")["outer_race"] == pytest.approx(1e-3 + 1e-3 * sim.time)
+    assert sim.rotor.faults.spalls[0, kernel.PART_OUTER_RACE, kernel.SP_START] == t_set

@@ -24,6 +24,7 @@ from rotor_bearing_sim.config import (
     load_config,
 )
 from rotor_bearing_sim.interface import ACCELEROMETERS, column_unit, fault_summary
+from rotor_bearing_sim.model import Rotor
 from rotor_bearing_sim.model.bearing import Bearing
 from rotor_bearing_sim.model.dynamics import Simulator
 
@@ -114,11 +115,16 @@ def test_fault_summary_states_each_kind():
         "bearings.right.faults.ball_diameter_std:=5.0e-7",
         "bearings.right.faults.cage_slip:=0.015"])
     left, right = (b.faults for b in cfg.bearings)
-    assert fault_summary(left, 0.0) == (
+    tables = Rotor(cfg).faults  # the widths the kernel has at a time t (s)
+
+    def at(t):
+        return fault_summary(left, {p: w for p, (w, _) in tables.spall_sizes(0, t).items()})
+
+    assert fault_summary(left) == at(0.0) == (
         "outer race spall 1 mm × 20 µm at 270°; inner race spall 1 mm × 10 µm at 45° on the "
         "shaft, half-sine profile, growing 0.0001 m/s up to 2 mm")
-    assert "inner race spall 1.5 mm" in fault_summary(left, 5.0)  # 1 mm + 5 s × 0.1 mm/s
-    assert "inner race spall 2 mm" in fault_summary(left, 50.0)  # at max_width
+    assert "inner race spall 1.5 mm" in at(5.0)  # 1 mm + 5 s × 0.1 mm/s
+    assert "inner race spall 2 mm" in at(50.0)  # at max_width
     assert fault_summary(right) == (
         "ball 3 spall 1 mm × 5 µm; inner-race waviness orders 15, 17, amplitude up to 2 µm; "
         "ball diameter std 0.5 µm; cage slip 1.5 %")

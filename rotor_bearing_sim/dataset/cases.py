@@ -10,16 +10,17 @@ from typing import Any
 import numpy as np
 
 from ..config import (
+    SPALL_PARTS,
     BearingConfig,
     ConfigError,
     SpindleConfig,
     parse_parameters,
 )
+from ..model.kernel import spall_extent
 from .study import SEED_PARAMETER, Study, StudyError
 
 #: the spalls and distributed faults a label names, in the order of BearingFaults
-SPALLS = ("outer_race", "inner_race", "ball")
-FAULT_KINDS = SPALLS + ("outer_waviness", "inner_waviness", "ball_diameters")
+FAULT_KINDS = SPALL_PARTS + ("outer_waviness", "inner_waviness", "ball_diameters")
 HEALTHY = "healthy"
 
 
@@ -94,19 +95,12 @@ def expand(study: Study, where: str = "study") -> list[Case]:
 
 def _kinds(b: BearingConfig) -> list[str]:
     f = b.faults
-    kinds = [s for s in SPALLS if getattr(f, s).active]
+    kinds = [s for s in SPALL_PARTS if getattr(f, s).active]
     kinds += [w for w in ("outer_waviness", "inner_waviness")
               if any(a != 0.0 for a in getattr(f, w).amplitudes)]
     if any(d != 0.0 for d in f.ball_diameter_deviations) or f.ball_diameter_std > 0.0:
         kinds.append("ball_diameters")
     return kinds
-
-
-def effective_depth(depth: float, width: float, ball_diameter: float) -> float:
-    """The depth a ball of diameter D_b reaches in a spall of arc width w (m):
-    min(depth, D_b/2 − √(D_b²/4 − w²/4)) (CONVENTIONS.md, "Faults and sensors")."""
-    w = min(width, ball_diameter)
-    return min(depth, ball_diameter / 2.0 - math.sqrt(ball_diameter ** 2 / 4.0 - w * w / 4.0))
 
 
 def labels(cfg: SpindleConfig) -> dict[str, Any]:
@@ -123,11 +117,11 @@ def labels(cfg: SpindleConfig) -> dict[str, Any]:
         if found:
             bearings.append(b.name)
             kinds += [k for k in found if k not in kinds]
-        for s in SPALLS:
+        for s in SPALL_PARTS:
             if spall is None and getattr(b.faults, s).active:
                 spall = (getattr(b.faults, s), b.ball_diameter)
     width, depth = (spall[0].width, spall[0].depth) if spall else (math.nan, math.nan)
     return {"fault": "+".join(kinds) or HEALTHY, "fault_bearing": "+".join(bearings),
             "fault_width": width, "fault_depth": depth,
-            "fault_effective_depth": (effective_depth(depth, width, spall[1]) if spall
-                                      else math.nan)}
+            "fault_effective_depth": (spall_extent(width, 0.0, 0.0, depth, spall[1], 0.0)[1]
+                                      if spall else math.nan)}

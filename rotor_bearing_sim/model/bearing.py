@@ -155,13 +155,19 @@ class Bearing:
                  cage_rate: float = 0.0, shaft_angle: float = 0.0, time: float = 0.0
                  ) -> tuple[np.ndarray, np.ndarray, np.ndarray, float]:
         """(F^b, K^b, D^b, max ball deformation δ_max in m) in one kernel call."""
+        return self._evaluate(qb, qdb, cage_angle, cage_rate,
+                              self.offsets(cage_angle, shaft_angle, time))
+
+    def _evaluate(self, qb: ArrayLike, qdb: ArrayLike | None, cage_angle: float,
+                  cage_rate: float, offsets: np.ndarray
+                  ) -> tuple[np.ndarray, np.ndarray, np.ndarray, float]:
+        """:meth:`evaluate` with the balls' fault offsets o_j given (1 × Nb, m)."""
         f = np.empty(5)
         k = np.empty((5, 5))
         d = np.empty((5, 5))
         work = kernel.new_work(1, self.config.ball_count)
         params, rings = self.params[None], self.ring[None]
-        kernel.bearing_load(params, rings, self.offsets(cage_angle, shaft_angle, time), work, 0,
-                            np.ascontiguousarray(qb, dtype=float),
+        kernel.bearing_load(params, rings, offsets, work, 0, np.ascontiguousarray(qb, dtype=float),
                             np.zeros(5) if qdb is None else np.ascontiguousarray(qdb, dtype=float),
                             math.cos(cage_angle), math.sin(cage_angle), cage_rate, f, k, d, True)
         return f, k, d, kernel.max_deformation(params, work, 0)
@@ -198,5 +204,7 @@ class Bearing:
                      / (self.exponent + 1.0))
 
     def preload_load(self) -> np.ndarray:
-        """F^b(0): the constant preload reaction at q^b = 0 (5, N and N·m)."""
-        return self.load(np.zeros(5))
+        """F^b(0): the constant preload reaction at q^b = 0 (5, N and N·m) of the healthy
+        bearing, whatever its faults: it is balanced inside the bearing arrangement
+        (CONVENTIONS.md), so a fault acts as a load beyond it, the same whenever it appears."""
+        return self._evaluate(np.zeros(5), None, 0.0, 0.0, self.faults.offsets())[0]

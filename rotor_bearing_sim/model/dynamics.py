@@ -25,6 +25,7 @@ and writes every sample into preallocated arrays. The wrench and speed are held 
 from __future__ import annotations
 
 import math
+from collections import namedtuple
 from dataclasses import dataclass, replace
 from typing import Sequence
 
@@ -32,10 +33,10 @@ import numpy as np
 from numba import njit
 from numpy.typing import ArrayLike
 
-from ..config import SENSOR_DIRECTIONS, AccelerometerConfig, BearingFaults, SpindleConfig
+from ..config import SENSOR_DIRECTIONS, AccelerometerConfig, SpindleConfig
 from . import kernel
 from .equilibrium import quasi_linear_equilibrium, static_equilibrium
-from .faults import CageSlip
+from .faults import CageSlip, without_faults
 from .kernel import (
     FASTMATH,
     JIT,
@@ -53,16 +54,16 @@ from .kernel import (
 from .rotor import Rotor, shaft_speed
 
 # layout of the system vector
-S_INV_M = 0  # 5 entries: 1/m, 1/m, 1/m, 1/I_d, 1/I_d
-S_OMEGA = 5  # Ωs, rad/s
-S_GYRO = 6  # Ωs I_p, N·m·s
-S_UNB_A = 7  # m Ωs² μa, N
-S_UNB_B = 8  # m Ωs² μb, N
-S_CAGE = 9  # 1: cage rotates
-S_DIAG = 10  # 1: diagonal coupling
-S_MAXDEF = 11  # divergence bound on a ball deformation, m
-S_LOAD = 12  # 5 entries: constant generalised load (gravity, static force, wrench), N, N·m
-N_SYS = 17
+SYS_INV_M = 0  # 5 entries: 1/m, 1/m, 1/m, 1/I_d, 1/I_d
+SYS_OMEGA = 5  # Ωs, rad/s
+SYS_GYRO = 6  # Ωs I_p, N·m·s
+SYS_UNB_A = 7  # m Ωs² μa, N
+SYS_UNB_B = 8  # m Ωs² μb, N
+SYS_CAGE = 9  # 1: cage rotates
+SYS_DIAG = 10  # 1: diagonal coupling
+SYS_MAXDEF = 11  # divergence bound on a ball deformation, m
+SYS_LOAD = 12  # 5 entries: constant generalised load (gravity, static force, wrench), N, N·m
+SYS_N = 17
 
 # layout of a housing sensor row (see config.AccelerometerConfig)
 H_BEARING = 0  # bearing index b
@@ -75,6 +76,24 @@ H_STEP = 6  # 4 entries: the RK4 step's state matrix Φ (row-major), see housing
 H_FORCING = 10  # 8 entries: the RK4 step's weights (x, v) of the stage forcings 1…4, s², s
 H_NOISE = 18  # noise rms, m/s²
 H_N = 19
+
+#: the rotor-bearing system and its sensors, as the compiled integrator takes them:
+#: ``sv`` the system vector (``SYS_*``, updated in place with the speed and loads), the
+#: bearings' ``params``, ``rings`` and preload reactions ``preload`` F^b(0) (nb × 5), the
+#: transformations ``tmat`` T_b (nb × 5 × 5) and the housing sensor rows ``sens`` (n_s × H_N)
+System = namedtuple("System", ("sv", "params", "rings", "preload", "tmat", "sens"))
+#: what the integrator updates in place: ``rotor`` (10: q, q̇), ``housing`` (n_s × 2: x_h,
+#: ẋ_h), ``cage_phase`` (nb, rad: the angle the cages' slip added) and its working arrays
+#: ``offsets`` (nb × Nb, the fault offsets o_j, m) and ``work`` (nb × Nb, δ_j, m)
+State = namedtuple("State", ("rotor", "housing", "cage_phase", "offsets", "work"))
+#: one call's inputs: start time ``t0`` (s) and shaft angle ``phi0`` (rad), step ``h`` (s),
+#: ``steps_per_sample``, cage ``rates`` (nb, rad/s), ``slip`` (n × nb, or 0 rows), and K^cg,
+#: D^cg at the samples whose global index ``first`` + i is a multiple of ``every`` (> 0)
+Batch = namedtuple("Batch", ("t0", "phi0", "h", "steps_per_sample", "rates", "slip", "every",
+                             "first"))
+#: one call's output arrays (n samples): ``t``, ``q``, ``qd``, ``qdd`` (n × 5), ``loads``
+#: (n × nb × 5), ``acc`` (n × n_s), and ``k``, ``d`` (rows × 5 × 5: K^cg, D^cg)
+Output = namedtuple("Output", ("t", "q", "qd", "qdd", "loads", "acc", "k", "d"))
 
 STATUS_OK = 0
 STATUS_NONFINITE = 1
@@ -135,7 +154,7 @@ def _angles(phi, sv, params, cage_phase, trig, cage):
     bearing b, ψc = (Ωc/Ωs) φs + cage_phase[b] (the angle the cage's slip added, rad)."""
     trig[0, 0] = math.cos(phi)
     trig[0, 1] = math.sin(phi)
-    rotating = sv[S_CAGE] != 0.0
+    rotating = sv[SYS_CAGE] != 0.0
     for b in range(params.shape[0]):
         psi = params[b, P_CAGE] * phi + cage_phase[b] if rotating else 0.0
         cage[b] = psi
@@ -171,11 +190,12 @@ def _rhs(restoring, q, qd, trig, rates, sv, params, rings, offsets, preload, tma
                   loads)
     cphi = trig[0, 0]
     sphi = trig[0, 1]
-    qdd[0] = (sv[S_LOAD] + sv[S_UNB_A] * cphi - sv[S_UNB_B] * sphi - g[0]) * sv[S_INV_M]
-    qdd[1] = (sv[S_LOAD + 1] + sv[S_UNB_A] * sphi + sv[S_UNB_B] * cphi - g[1]) * sv[S_INV_M + 1]
-    qdd[2] = (sv[S_LOAD + 2] - g[2]) * sv[S_INV_M + 2]
-    qdd[3] = (sv[S_LOAD + 3] - sv[S_GYRO] * qd[4] - g[3]) * sv[S_INV_M + 3]
-    qdd[4] = (sv[S_LOAD + 4] + sv[S_GYRO] * qd[3] - g[4]) * sv[S_INV_M + 4]
+    qdd[0] = (sv[SYS_LOAD] + sv[SYS_UNB_A] * cphi - sv[SYS_UNB_B] * sphi - g[0]) * sv[SYS_INV_M]
+    qdd[1] = ((sv[SYS_LOAD + 1] + sv[SYS_UNB_A] * sphi + sv[SYS_UNB_B] * cphi - g[1])
+              * sv[SYS_INV_M + 1])
+    qdd[2] = (sv[SYS_LOAD + 2] - g[2]) * sv[SYS_INV_M + 2]
+    qdd[3] = (sv[SYS_LOAD + 3] - sv[SYS_GYRO] * qd[4] - g[3]) * sv[SYS_INV_M + 3]
+    qdd[4] = (sv[SYS_LOAD + 4] + sv[SYS_GYRO] * qd[3] - g[4]) * sv[SYS_INV_M + 4]
 
 
 @njit(**JIT, fastmath=FASTMATH, inline="always")
@@ -206,7 +226,7 @@ def _quasi_linear_load(q, qd, trig, rates, sv, params, rings, offsets, preload, 
             for k in range(5):
                 acc += kb[i, k] * qb[k] + db[i, k] * qdb[k]
             loads[b, i] = acc
-    diag = sv[S_DIAG] != 0.0
+    diag = sv[SYS_DIAG] != 0.0
     g[:] = 0.0
     for i in range(5):
         for k in range(5):
@@ -241,7 +261,7 @@ def _matrices_at(q, trig, sv, params, rings, offsets, tmat, work, kout, dout):
                      0.0, fb, kb, db, True)
         _congruence_add(tmat, b, kb, kout)
         _congruence_add(tmat, b, db, dout)
-    if sv[S_DIAG] != 0.0:
+    if sv[SYS_DIAG] != 0.0:
         for i in range(5):
             for k in range(5):
                 if i != k:
@@ -306,35 +326,39 @@ def _stage(restoring, k, c, q, qd, vq, aq, qs, qds, acc, trig, rates, sv, params
 
 
 @njit(**JIT, fastmath=FASTMATH, inline="always")
-def _integrate(restoring, offsets_of, state, t0, phi0, h, steps_per_sample, rates, sv, params,
-               rings, preload, tmat, work, fd, offsets, slip, cage_phase, sens, housing, out_t,
-               out_q, out_qd, out_qdd, out_loads, out_acc, every, first, out_k, out_d):
-    """Advance ``state`` (10: q, q̇; updated in place) by len(out_t) samples of
-    ``steps_per_sample`` RK4 steps of h seconds from time t0 and shaft angle φs = phi0.
+def _integrate(restoring, offsets_of, system, fd, st, batch, out):
+    """Advance the state ``st`` (:data:`State`; updated in place) of ``system``
+    (:data:`System`) by len(out.t) samples of ``batch.steps_per_sample`` RK4 steps of
+    ``batch.h`` seconds from time t0 and shaft angle φs = phi0 (:data:`Batch`), into ``out``
+    (:data:`Output`).
 
     Sample i is the state at t0 + i·steps_per_sample·h, before the steps that follow it. The
     angles are exact (sin/cos) at each sample and advanced by rotation within it. The four
     stages are written out: no array views are made in the loop. K^cg and D^cg are written to
-    out_k, out_d at the samples whose global index (first + i) is a multiple of ``every`` (> 0).
+    out.k, out.d at the samples whose global index (first + i) is a multiple of ``every``.
 
-    Faults: before each stage the faulted bearings' ball offsets (``fd``; ``offsets_of``:
-    :func:`.kernel.fault_offsets` or, for race spalls alone, :func:`.kernel.race_spall_offsets`,
-    chosen at compile time) are set in ``offsets``. Cage slip: ``slip`` (n_samples × nb,
-    or 0 rows for none) is each cage's speed fraction ε over sample i, the cage turning at
-    Ωc (1 + ε) within it; ``cage_phase`` (nb, rad, updated) the angle slip has added. Housing
-    sensors: ``sens`` (n_s × H_N), ``housing`` (n_s × 2: x_h, ẋ_h, updated) integrated in the
-    same RK4 stages, driven by the bearing loads of each stage; out_acc (n × n_s), holding
-    standard normal draws on entry, gets ẍ_h plus the sensor's noise rms times them.
-    On a failure ``state`` is the last good state, at the returned time (the start of the
+    Faults: before each stage the faulted bearings' ball offsets (``fd``, the
+    :data:`.kernel.FaultArrays`; ``offsets_of``: :func:`.kernel.fault_offsets` or, for race
+    spalls alone, :func:`.kernel.race_spall_offsets`, chosen at compile time) are set in
+    st.offsets. Cage slip: batch.slip (n_samples × nb, or 0 rows for none) is each cage's
+    speed fraction ε over sample i, the cage turning at Ωc (1 + ε) within it; st.cage_phase
+    the angle slip has added. Housing sensors: system.sens, st.housing integrated in the same
+    RK4 stages, driven by the bearing loads of each stage; out.acc (n × n_s), holding standard
+    normal draws on entry, gets ẍ_h plus the sensor's noise rms times them.
+    On a failure st.rotor is the last good state, at the returned time (the start of the
     failing step). Returns (status, samples completed, time of the failure or end, ball
     deformation).
     """
+    sv, params, rings, preload, tmat, sens = system
+    state, housing, cage_phase, offsets, work = st
+    t0, phi0, h, steps_per_sample, rates, slip, every, first = batch
+    out_t, out_q, out_qd, out_qdd, out_loads, out_acc, out_k, out_d = out
     nb = params.shape[0]
     ns = sens.shape[0]
     faulted = False
     for b in range(nb):
-        faulted = faulted or fd[0][b] != 0.0
-    slipping = slip.shape[0] > 0 and sv[S_CAGE] != 0.0
+        faulted = faulted or fd.faulted[b] != 0.0
+    slipping = slip.shape[0] > 0 and sv[SYS_CAGE] != 0.0
     mats = np.empty((5, 5, 5))
     kout = np.empty((5, 5))
     dout = np.empty((5, 5))
@@ -345,7 +369,7 @@ def _integrate(restoring, offsets_of, state, t0, phi0, h, steps_per_sample, rate
     rot = np.empty((nb + 1, 2))
     cage = np.empty(nb)  # cage angles at the sample, rad
     rates_now = rates.copy()
-    omega = sv[S_OMEGA]
+    omega = sv[SYS_OMEGA]
     half = 0.5 * h
     _angles(omega * half, sv, params, np.zeros(nb), rot, cage)  # rotation by half a step
     turn = rot.copy()
@@ -369,7 +393,7 @@ def _integrate(restoring, offsets_of, state, t0, phi0, h, steps_per_sample, rate
         where[m, 1] = int(sens[m, H_DIRECTION])
     gx = np.empty(ns)  # the housings' step: Σ_k Γ_k f_k (housing_step)
     gv = np.empty(ns)
-    maxdef = sv[S_MAXDEF]
+    maxdef = sv[SYS_MAXDEF]
     n_samples = out_t.shape[0]
     sixth = h / 6.0
     step = 0
@@ -470,49 +494,34 @@ def _integrate(restoring, offsets_of, state, t0, phi0, h, steps_per_sample, rate
 
 
 @njit(**JIT, fastmath=FASTMATH)
-def _integrate_nonlinear(state, t0, phi0, h, steps_per_sample, rates, sv, params, rings, preload,
-                         tmat, work, fd, offsets, slip, cage_phase, sens, housing, out_t, out_q,
-                         out_qd, out_qdd, out_loads, out_acc, every, first, out_k, out_d):
+def _integrate_nonlinear(system, fd, st, batch, out):
     """:func:`_integrate` with the nonlinear ball forces, compiled as one loop."""
-    return _integrate(_nonlinear_load, fault_offsets, state, t0, phi0, h, steps_per_sample,
-                      rates, sv, params, rings, preload, tmat, work, fd, offsets, slip,
-                      cage_phase, sens, housing, out_t, out_q, out_qd, out_qdd, out_loads,
-                      out_acc, every, first, out_k, out_d)
+    return _integrate(_nonlinear_load, fault_offsets, system, fd, st, batch, out)
 
 
 @njit(**JIT, fastmath=FASTMATH)
-def _integrate_race_spalls(state, t0, phi0, h, steps_per_sample, rates, sv, params, rings,
-                           preload, tmat, work, fd, offsets, slip, cage_phase, sens, housing,
-                           out_t, out_q, out_qd, out_qdd, out_loads, out_acc, every, first,
-                           out_k, out_d):
+def _integrate_race_spalls(system, fd, st, batch, out):
     """:func:`_integrate_nonlinear` when race spalls are the only faults that offset the balls
     (``FaultTables.race_spalls_only``; any cage slip and sensors): the same results, without
     the code of the rare faults in every stage, whose register pressure alone slows the
     stepping loop by about a tenth."""
-    return _integrate(_nonlinear_load, race_spall_offsets, state, t0, phi0, h,
-                      steps_per_sample, rates, sv, params, rings, preload, tmat, work, fd,
-                      offsets, slip, cage_phase, sens, housing, out_t, out_q, out_qd, out_qdd,
-                      out_loads, out_acc, every, first, out_k, out_d)
+    return _integrate(_nonlinear_load, race_spall_offsets, system, fd, st, batch, out)
 
 
 @njit(**JIT, fastmath=FASTMATH)
-def _integrate_quasi_linear(state, t0, phi0, h, steps_per_sample, rates, sv, params, rings,
-                            preload, tmat, work, fd, offsets, slip, cage_phase, sens, housing,
-                            out_t, out_q, out_qd, out_qdd, out_loads, out_acc, every, first,
-                            out_k, out_d):
+def _integrate_quasi_linear(system, fd, st, batch, out):
     """:func:`_integrate` with the quasi-linear restoring force (Eq 67)."""
-    return _integrate(_quasi_linear_load, fault_offsets, state, t0, phi0, h, steps_per_sample,
-                      rates, sv, params, rings, preload, tmat, work, fd, offsets, slip,
-                      cage_phase, sens, housing, out_t, out_q, out_qd, out_qdd, out_loads,
-                      out_acc, every, first, out_k, out_d)
+    return _integrate(_quasi_linear_load, fault_offsets, system, fd, st, batch, out)
 
 
 @njit(**JIT, inline="always")
-def _derivative(restoring, state, phi, t, rates, sv, params, rings, preload, tmat, work, fd,
-                offsets, cage_phase, out):
-    """d/dt [q, q̇] at one state, shaft angle φs and time t (for reference integrators and
-    tests). Inlined into one entry per restoring force: a cached entry taking the force as an
-    argument breaks numba's cache index (its key holds a weak reference to the function)."""
+def _derivative(restoring, system, fd, st, phi, t, rates, out):
+    """d/dt [q, q̇] at the state st.rotor, shaft angle φs and time t (for reference
+    integrators and tests). Inlined into one entry per restoring force: a cached entry taking
+    the force as an argument breaks numba's cache index (its key holds a weak reference to
+    the function)."""
+    sv, params, rings, preload, tmat, _ = system
+    state, _, cage_phase, offsets, work = st
     nb = params.shape[0]
     loads = np.empty((nb, 5))
     trig = np.empty((nb + 1, 2))
@@ -527,19 +536,15 @@ def _derivative(restoring, state, phi, t, rates, sv, params, rings, preload, tma
 
 
 @njit(**JIT)
-def _derivative_nonlinear(state, phi, t, rates, sv, params, rings, preload, tmat, work, fd,
-                          offsets, cage_phase, out):
+def _derivative_nonlinear(system, fd, st, phi, t, rates, out):
     """:func:`_derivative` with the nonlinear ball forces."""
-    _derivative(_nonlinear_load, state, phi, t, rates, sv, params, rings, preload, tmat, work, fd,
-                offsets, cage_phase, out)
+    _derivative(_nonlinear_load, system, fd, st, phi, t, rates, out)
 
 
 @njit(**JIT)
-def _derivative_quasi_linear(state, phi, t, rates, sv, params, rings, preload, tmat, work, fd,
-                             offsets, cage_phase, out):
+def _derivative_quasi_linear(system, fd, st, phi, t, rates, out):
     """:func:`_derivative` with the quasi-linear restoring force (Eq 67)."""
-    _derivative(_quasi_linear_load, state, phi, t, rates, sv, params, rings, preload, tmat, work,
-                fd, offsets, cage_phase, out)
+    _derivative(_quasi_linear_load, system, fd, st, phi, t, rates, out)
 
 
 class Simulator:
@@ -563,12 +568,10 @@ class Simulator:
         self.steps_per_sample = sim.steps_per_sample
         self.sample_rate = sim.sample_rate
         nbmax = max(b.config.ball_count for b in r.bearings)
-        self._params = np.ascontiguousarray(r.params)
-        self._rings = np.zeros((len(r.bearings), 2, nbmax))
+        rings = np.zeros((len(r.bearings), 2, nbmax))
         for i, b in enumerate(r.bearings):
-            self._rings[i, :, :b.config.ball_count] = b.ring
-        self._preload = np.ascontiguousarray(r.preload_loads)
-        self._tmat = np.ascontiguousarray(r.transformations)
+            rings[i, :, :b.config.ball_count] = b.ring
+        preload = np.ascontiguousarray(r.preload_loads)
         self._work = kernel.new_work(len(r.bearings), nbmax)
         self._slip: CageSlip | None = None
         self._use_faults(r)
@@ -577,17 +580,18 @@ class Simulator:
         self.accelerometers = tuple(config.sensors if accelerometers is None
                                     else accelerometers)
         self.accelerometer_names = tuple(a.name for a in self.accelerometers)
-        self._sensors = self._sensor_table()
+        sensors = self._sensor_table(preload)
         self.housing_state = np.zeros((len(self.accelerometers), 2))
         self._noise = np.random.default_rng([seed, 2])
-        sv = np.zeros(N_SYS)
-        sv[S_INV_M:S_INV_M + 5] = 1.0 / np.diag(r.mass_matrix())
+        sv = np.zeros(SYS_N)
+        sv[SYS_INV_M:SYS_INV_M + 5] = 1.0 / np.diag(r.mass_matrix())
         quasi = config.model.contact_model == "quasi_linear"
         self._derivative = _derivative_quasi_linear if quasi else _derivative_nonlinear
-        sv[S_CAGE] = config.model.cage_rotation
-        sv[S_DIAG] = config.model.coupling == "diagonal"
-        sv[S_MAXDEF] = sim.max_ball_deformation
-        self._sv = sv
+        sv[SYS_CAGE] = config.model.cage_rotation
+        sv[SYS_DIAG] = config.model.coupling == "diagonal"
+        sv[SYS_MAXDEF] = sim.max_ball_deformation
+        self._system = System(sv, np.ascontiguousarray(r.params), rings, preload,
+                              np.ascontiguousarray(r.transformations), sensors)
         self._wrench = np.zeros(5)
         self._speed_rpm = 0.0
         self.speed_rpm = config.speed_rpm
@@ -596,12 +600,15 @@ class Simulator:
         self.shaft_angle = 0.0
         self.sample_index = 0
         self.state = np.zeros(10)
+        # the healthy bearings' rest state: a fault acts on it the same whenever it is set
+        healthy = self._healthy = (Rotor(without_faults(r.config))
+                                   if any(b.faults.any for b in r.config.bearings) else r)
         if sim.initial_state == "zero":
             self.equilibrium = np.zeros(5)
         elif quasi:  # at rest in its own (Eq 67) equilibrium, not the nonlinear one
-            self.equilibrium = quasi_linear_equilibrium(r, coupling=config.model.coupling)
+            self.equilibrium = quasi_linear_equilibrium(healthy, coupling=config.model.coupling)
         else:
-            self.equilibrium = static_equilibrium(r)
+            self.equilibrium = static_equilibrium(healthy)
         self.reset()
 
     def _use_faults(self, rotor: Rotor) -> None:
@@ -630,21 +637,22 @@ class Simulator:
         sample on; the state, time and angles run on. A growing spall of a bearing whose faults
         change grows from now on (its width is ``width`` at the current time); the others keep
         growing as they did. ValueError if the bearings differ in more than their faults."""
-        def healthy(c: SpindleConfig) -> tuple:
-            return tuple(replace(b, faults=BearingFaults()) for b in c.bearings)
-
-        if healthy(config) != healthy(self.config):
+        if without_faults(config).bearings != without_faults(self.config).bearings:
             raise ValueError("set_faults: the bearings differ in more than their faults")
-        before, spalls = self.config.bearings, self._faults[2]
+        before = self.config.bearings
+        starts = self._faults.spalls[:, :, kernel.SP_START].copy()
         self.config = replace(self.config, bearings=config.bearings)
         self.rotor = Rotor(self.config)
         self._use_faults(self.rotor)
         for i, (old, new) in enumerate(zip(before, config.bearings)):
-            if old.faults == new.faults:
-                self._faults[2][i] = spalls[i]
-            else:  # w(t) = width + rate (t − now)
-                self._faults[2][i, :, kernel.S_WIDTH] -= (self._faults[2][i, :, kernel.S_GROWTH]
-                                                         * self.time)
+            self._faults.spalls[i, :, kernel.SP_START] = (starts[i] if old.faults == new.faults
+                                                          else self.time)
+
+    def spall_widths(self, bearing: str) -> dict[str, float]:
+        """{part: w}: the arc width (m) of each spall of bearing ``bearing`` now, a growing one
+        grown since its faults were set (:func:`.kernel.spall_extent`)."""
+        sizes = self.rotor.faults.spall_sizes(self.rotor.bearing_names.index(bearing), self.time)
+        return {part: w for part, (w, _) in sizes.items()}
 
     # --- inputs ---------------------------------------------------------------------------
     @property
@@ -656,10 +664,11 @@ class Simulator:
         r = self.rotor
         w = shaft_speed(rpm)
         self._speed_rpm = float(rpm)
-        self._sv[S_OMEGA] = w
-        self._sv[S_GYRO] = w * r.inertia_polar
-        self._sv[S_UNB_A] = r.mass * w * w * r.config.rotor.eccentricity_a
-        self._sv[S_UNB_B] = r.mass * w * w * r.config.rotor.eccentricity_b
+        sv = self._system.sv
+        sv[SYS_OMEGA] = w
+        sv[SYS_GYRO] = w * r.inertia_polar
+        sv[SYS_UNB_A] = r.mass * w * w * r.config.rotor.eccentricity_a
+        sv[SYS_UNB_B] = r.mass * w * w * r.config.rotor.eccentricity_b
         self._rates = np.ascontiguousarray(r.cage_rates(rpm))
 
     @property
@@ -673,11 +682,12 @@ class Simulator:
         self._update_load()
 
     def _update_load(self) -> None:
-        self._sv[S_LOAD:S_LOAD + 5] = self.rotor.static_load() + self.rotor.wrench_load(
-            self._wrench)
+        self._system.sv[SYS_LOAD:SYS_LOAD + 5] = (self.rotor.static_load()
+                                                  + self.rotor.wrench_load(self._wrench))
 
-    def _sensor_table(self) -> np.ndarray:
-        """The integrator's sensor rows (n_s × H_N, see ``H_*``)."""
+    def _sensor_table(self, preload: np.ndarray) -> np.ndarray:
+        """The integrator's sensor rows (n_s × H_N, see ``H_*``), each reading its bearing's
+        load less the preload reaction ``preload`` F^b(0) (nb × 5)."""
         names = self.rotor.bearing_names
         table = np.zeros((len(self.accelerometers), H_N))
         for i, a in enumerate(self.accelerometers):
@@ -688,7 +698,7 @@ class Simulator:
             table[i, H_OMEGA2] = omega * omega
             table[i, H_2ZW] = 2.0 * a.damping_ratio * omega
             table[i, H_INV_MASS] = 1.0 / a.mass
-            table[i, H_F0] = self._preload[b, d]
+            table[i, H_F0] = preload[b, d]
             phi, gamma = housing_step(table[i, H_OMEGA2], table[i, H_2ZW],
                                       table[i, H_INV_MASS], self.step)
             table[i, H_STEP:H_STEP + 4] = phi.ravel()
@@ -698,18 +708,18 @@ class Simulator:
 
     # --- state ----------------------------------------------------------------------------
     def reset(self) -> None:
-        """Back to the initial state (static equilibrium or zero), at rest, the housings at
-        their static deflection; time runs on from the next sample's time on the output grid
-        (after a divergence between two samples)."""
+        """Back to the initial state (the healthy bearings' static equilibrium, or zero), at
+        rest, the housings at their static deflection under the healthy loads; time runs on
+        from the next sample's time on the output grid (after a divergence between two
+        samples)."""
         next_time = self.sample_index * self.steps_per_sample * self.step
-        self.shaft_angle += self._sv[S_OMEGA] * (next_time - self.time)
+        self.shaft_angle += self._system.sv[SYS_OMEGA] * (next_time - self.time)
         self.time = next_time
         self.state[:5] = self.equilibrium
         self.state[5:] = 0.0
         if self.accelerometers:
-            loads = self.rotor.evaluate(self.equilibrium, None, self.shaft_angle, 0.0,
-                                        self.time).loads
-            s = self._sensors
+            loads = self._healthy.evaluate(self.equilibrium, None, self.shaft_angle).loads
+            s = self._system.sens
             b, d = s[:, H_BEARING].astype(int), s[:, H_DIRECTION].astype(int)
             self.housing_state[:, 0] = ((loads[b, d] - s[:, H_F0]) * s[:, H_INV_MASS]
                                         / s[:, H_OMEGA2])
@@ -724,9 +734,14 @@ class Simulator:
     def _trig(self) -> np.ndarray:
         """The angles at the current time, as the integrator's ``trig``."""
         trig = np.empty((len(self.rotor.bearings) + 1, 2))
-        _angles(self.shaft_angle, self._sv, self._params, self._cage_phase, trig,
+        _angles(self.shaft_angle, self._system.sv, self._system.params, self._cage_phase, trig,
                 np.empty(len(self.rotor.bearings)))
         return trig
+
+    def _state(self) -> State:
+        """The arrays the integrator updates in place, as its :data:`State`."""
+        return State(self.state, self.housing_state, self._cage_phase, self._offsets,
+                     self._work)
 
     def run(self, n_samples: int, matrices_every: int = 0) -> Samples:
         """Advance ``n_samples`` output samples; returns them (the first is the current state).
@@ -750,12 +765,12 @@ class Simulator:
         acc = self._noise.standard_normal((n, len(self.accelerometers)))  # the noise draws
         slip = self._slip.next(n) if self._slip is not None else np.zeros((0, nb))
         status, done, t_end, dmax = self._integrator(
-            self.state, self.time, self.shaft_angle, self.step, self.steps_per_sample,
-            self._rates, self._sv, self._params, self._rings, self._preload, self._tmat,
-            self._work, self._faults, self._offsets, slip, self._cage_phase, self._sensors,
-            self.housing_state, t, q, qd, qdd, loads, acc, every, self.sample_index, k, d)
+            self._system, self._faults, self._state(),
+            Batch(float(self.time), float(self.shaft_angle), self.step, self.steps_per_sample,
+                  self._rates, slip, every, self.sample_index),
+            Output(t, q, qd, qdd, loads, acc, k, d))
         acc = acc[:done]
-        self.shaft_angle += self._sv[S_OMEGA] * (t_end - self.time)
+        self.shaft_angle += self._system.sv[SYS_OMEGA] * (t_end - self.time)
         self.time = t_end
         self.sample_index += done
         m = int(np.searchsorted(rows, done))  # matrix rows among the completed samples
@@ -765,7 +780,7 @@ class Simulator:
         if status == STATUS_CRUSHED:
             raise DivergenceError(f"diverged at t = {t_end:.6f} s: a ball deformation of "
                                   f"{dmax:.3g} m exceeds simulation.max_ball_deformation = "
-                                  f"{self._sv[S_MAXDEF]:.3g} m", t_end, out)
+                                  f"{self._system.sv[SYS_MAXDEF]:.3g} m", t_end, out)
         if status == STATUS_NONFINITE:
             raise DivergenceError(f"diverged at t = {t_end:.6f} s: the state is no longer "
                                   "finite (reduce the step or the load)", t_end, out)
@@ -776,20 +791,20 @@ class Simulator:
         kout = np.empty((5, 5))
         dout = np.empty((5, 5))
         trig = self._trig()
-        all_fault_offsets(self._params, self._rings, self._faults, self._offsets, trig,
+        sys = self._system
+        all_fault_offsets(sys.params, sys.rings, self._faults, self._offsets, trig,
                           self.cage_angles, np.zeros(len(self.rotor.bearings)), 0.0,
                           self.shaft_angle, self.time)
-        _matrices_at(self.state[:5].copy(), trig, self._sv, self._params, self._rings,
-                     self._offsets, self._tmat, self._work, kout, dout)
+        _matrices_at(self.state[:5].copy(), trig, sys.sv, sys.params, sys.rings, self._offsets,
+                     sys.tmat, self._work, kout, dout)
         return kout, dout
 
     def derivative(self, t: float, y: ArrayLike) -> np.ndarray:
         """d/dt [q, q̇] at time t (s) from the current time and shaft angle, state y (10)."""
         out = np.empty(10)
-        phi = self.shaft_angle + self._sv[S_OMEGA] * (t - self.time)
-        self._derivative(np.ascontiguousarray(y, dtype=float), phi, t, self._rates, self._sv,
-                         self._params, self._rings, self._preload, self._tmat, self._work,
-                         self._faults, self._offsets, self._cage_phase, out)
+        phi = self.shaft_angle + self._system.sv[SYS_OMEGA] * (t - self.time)
+        st = self._state()._replace(rotor=np.ascontiguousarray(y, dtype=float))
+        self._derivative(self._system, self._faults, st, phi, t, self._rates, out)
         return out
 
     def energy(self, y: ArrayLike | None = None) -> float:
@@ -804,4 +819,4 @@ class Simulator:
         angles = self.cage_angles
         potential = sum(b.potential_energy(qb[i], angles[i], self.shaft_angle, self.time)
                         - r.preload_loads[i] @ qb[i] for i, b in enumerate(r.bearings))
-        return float(kinetic + potential - self._sv[S_LOAD:S_LOAD + 5] @ q)
+        return float(kinetic + potential - self._system.sv[SYS_LOAD:SYS_LOAD + 5] @ q)

@@ -18,7 +18,7 @@ from typing import TYPE_CHECKING, Sequence
 import numpy as np
 from numba import njit
 
-from ..config import BearingConfig, Spall
+from ..config import SPALL_PARTS, BearingConfig, BearingFaults, Spall, SpindleConfig
 from . import kernel
 
 if TYPE_CHECKING:
@@ -31,11 +31,12 @@ SLIP_CORRELATION_S = 0.01
 
 @dataclass(frozen=True)
 class FaultTables:
-    """The kernel's fault tables of a set of bearings (nb rows; see the ``S_*`` layout of
+    """The kernel's fault tables of a set of bearings (nb rows; see the ``SP_*`` layout of
     :mod:`.kernel`): ``faulted`` (nb: 1 if a fault offsets the balls' deformations),
-    ``deviations`` ΔD_j (nb × Nb, m), ``spalls`` (nb × 3 × S_N: outer race, inner race,
-    ball), ``waviness`` (nb × 2 × L × (1 + 2 Nb): per race and order l, then Re and Im of
-    A_l e^{i(l φ_j + ψ_l)}, m), and the ``cage_slip`` fraction of each bearing (nb)."""
+    ``deviations`` ΔD_j (nb × Nb, m), ``spalls`` (nb × 3 × SP_N: the parts of
+    ``config.SPALL_PARTS``), ``waviness`` (nb × 2 × L × (1 + 2 Nb): per race and order l,
+    then Re and Im of A_l e^{i(l φ_j + ψ_l)}, m), and the ``cage_slip`` fraction of each
+    bearing (nb)."""
 
     faulted: np.ndarray
     deviations: np.ndarray
@@ -44,9 +45,20 @@ class FaultTables:
     cage_slip: np.ndarray
 
     @property
-    def data(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-        """The tuple ``fd`` the compiled kernels take."""
-        return self.faulted, self.deviations, self.spalls, self.waviness
+    def data(self) -> kernel.FaultArrays:
+        """The tables as the compiled kernels take them."""
+        return kernel.FaultArrays(self.faulted, self.deviations, self.spalls, self.waviness)
+
+    def spall_sizes(self, bearing: int, time: float) -> dict[str, tuple[float, float]]:
+        """{part: (w, λ_max)} of bearing ``bearing``'s spalls at simulation time ``time`` (s):
+        the arc width and the depth a ball reaches (m; :func:`.kernel.spall_extent`)."""
+        out = {}
+        for part, row in zip(SPALL_PARTS, self.spalls[bearing]):
+            if row[kernel.SP_DEPTH] > 0.0:
+                out[part] = kernel.spall_extent(
+                    row[kernel.SP_WIDTH], row[kernel.SP_GROWTH], row[kernel.SP_MAXW],
+                    row[kernel.SP_DEPTH], row[kernel.SP_DB], time - row[kernel.SP_START])
+        return out
 
     def offsets(self) -> np.ndarray:
         """A zeroed offsets array o_j (nb × Nb, m) for these bearings."""
@@ -56,9 +68,16 @@ class FaultTables:
     def race_spalls_only(self) -> bool:
         """True if race spalls are the only faults that offset the balls (no diameter
         deviations, waviness or ball spall): :func:`.kernel.race_spall_offsets` suffices."""
-        return bool(np.any(self.spalls[:, :kernel.SPALL_BALL, kernel.S_DEPTH] > 0.0)
-                    and not np.any(self.spalls[:, kernel.SPALL_BALL, kernel.S_DEPTH] > 0.0)
+        return bool(np.any(self.spalls[:, :kernel.PART_BALL, kernel.SP_DEPTH] > 0.0)
+                    and not np.any(self.spalls[:, kernel.PART_BALL, kernel.SP_DEPTH] > 0.0)
                     and not np.any(self.deviations) and not np.any(self.waviness[..., 0]))
+
+
+def without_faults(config: SpindleConfig) -> SpindleConfig:
+    """``config`` with healthy bearings (no faults, no cage slip): the reference of the preload
+    reaction F^b(0) and of the twin's static equilibrium, whatever the faults."""
+    return replace(config, bearings=tuple(replace(b, faults=BearingFaults())
+                                          for b in config.bearings))
 
 
 def ball_diameter_deviations(config: BearingConfig, seed: int) -> np.ndarray:
@@ -74,16 +93,16 @@ def ball_diameter_deviations(config: BearingConfig, seed: int) -> np.ndarray:
 
 
 def _spall_row(spall: Spall, radius: float, ball_diameter: float) -> np.ndarray:
-    row = np.zeros(kernel.S_N)
+    row = np.zeros(kernel.SP_N)
     if not spall.active:
         return row
-    row[kernel.S_DEPTH] = spall.depth
-    row[kernel.S_WIDTH] = spall.width
-    row[kernel.S_GROWTH] = spall.growth_rate
-    row[kernel.S_MAXW] = spall.max_width
-    row[kernel.S_HALF_SINE] = spall.profile == "half_sine"
-    row[kernel.S_RADIUS] = radius
-    row[kernel.S_DB] = ball_diameter
+    row[kernel.SP_DEPTH] = spall.depth
+    row[kernel.SP_WIDTH] = spall.width
+    row[kernel.SP_GROWTH] = spall.growth_rate
+    row[kernel.SP_MAXW] = spall.max_width
+    row[kernel.SP_HALF_SINE] = spall.profile == "half_sine"
+    row[kernel.SP_RADIUS] = radius
+    row[kernel.SP_DB] = ball_diameter
     return row
 
 
@@ -96,7 +115,7 @@ def fault_tables(bearings: Sequence[Bearing], seed: int) -> FaultTables:
     n = len(bearings)
     faulted = np.zeros(n)
     deviations = np.zeros((n, nbmax))
-    spalls = np.zeros((n, 3, kernel.S_N))
+    spalls = np.zeros((n, len(SPALL_PARTS), kernel.SP_N))
     waviness = np.zeros((n, 2, max(orders, 1), 1 + 2 * nbmax))
     slip = np.zeros(n)
     for i, bearing in enumerate(bearings):
@@ -106,18 +125,20 @@ def fault_tables(bearings: Sequence[Bearing], seed: int) -> FaultTables:
         nb, db, dm = cfg.ball_count, cfg.ball_diameter, cfg.pitch_diameter
         deviations[i, :nb] = ball_diameter_deviations(cfg, seed)
         cos_p = math.cos(bearing.preload_contact_angle)
-        r_o, r_i = 0.5 * (dm + db * cos_p), 0.5 * (dm - db * cos_p)
-        for k, (spall, radius) in enumerate(((f.outer_race, r_o), (f.inner_race, r_i))):
-            spalls[i, k] = _spall_row(spall, radius, db)
-            spalls[i, k, kernel.S_ANGLE] = math.radians(spall.position_deg)
-            spalls[i, k, kernel.S_PITCHES] = nb / (2.0 * math.pi)
-            spalls[i, k, kernel.S_ARC_PITCH] = 2.0 * math.pi * radius / nb
-        ball = spalls[i, kernel.SPALL_BALL]
-        ball[:] = _spall_row(f.ball, 0.5 * db, db)
-        ball[kernel.S_BALL] = f.ball.index - 1
-        ball[kernel.S_ANGLE] = math.radians(f.ball.phase_deg)
+        # R_o, R_i, D_b/2, in the order of SPALL_PARTS
+        radii = (0.5 * (dm + db * cos_p), 0.5 * (dm - db * cos_p), 0.5 * db)
+        for k, (part, radius) in enumerate(zip(SPALL_PARTS, radii)):
+            spalls[i, k] = _spall_row(getattr(f, part), radius, db)
+        for k in (kernel.PART_OUTER_RACE, kernel.PART_INNER_RACE):
+            radius = radii[k]
+            spalls[i, k, kernel.SP_ANGLE] = math.radians(getattr(f, SPALL_PARTS[k]).position_deg)
+            spalls[i, k, kernel.SP_PITCHES] = nb / (2.0 * math.pi)
+            spalls[i, k, kernel.SP_ARC_PITCH] = 2.0 * math.pi * radius / nb
+        ball = spalls[i, kernel.PART_BALL]
+        ball[kernel.SP_BALL] = f.ball.index - 1
+        ball[kernel.SP_ANGLE] = math.radians(f.ball.phase_deg)
         g = db * math.cos(bearing.free_contact_angle) / dm
-        ball[kernel.S_SPIN] = dm / (2.0 * db) * (1.0 - g * g)
+        ball[kernel.SP_SPIN] = dm / (2.0 * db) * (1.0 - g * g)
         phi_j = 2.0 * math.pi * np.arange(nb) / nb
         for race, wav in enumerate((f.outer_waviness, f.inner_waviness)):
             for m, (order, amp, phase) in enumerate(zip(wav.orders, wav.amplitudes,

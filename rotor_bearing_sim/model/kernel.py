@@ -45,6 +45,7 @@ bearing: o_j, m).
 from __future__ import annotations
 
 import math
+from collections import namedtuple
 from typing import Any
 
 import numpy as np
@@ -63,22 +64,29 @@ P_POS = 8  # signed axial position L from the mass centre, m
 P_CAGE = 9  # cage-to-shaft speed ratio Ωc/Ωs
 N_PARAMS = 10
 
-# fault tables (built by .faults): fd = (faulted (nb,), deviations (nb, Nb), spalls
-# (nb, 3, S_N), waviness (nb, 2, L, 1 + 2 Nb)); a spall row:
-SPALL_OUTER, SPALL_INNER, SPALL_BALL = 0, 1, 2
-S_DEPTH = 0  # depth, m (0: no spall)
-S_WIDTH = 1  # arc width at t = 0, m
-S_GROWTH = 2  # width growth, m/s
-S_MAXW = 3  # largest width, m (0: no limit)
-S_HALF_SINE = 4  # 1: half-sine profile, 0: rectangular
-S_RADIUS = 5  # radius of the arc: R_o, R_i or D_b/2, m
-S_DB = 6  # ball diameter D_b, m
-S_BALL = 7  # ball spall: its ball's index j
-S_ANGLE = 8  # race spall: the angle ψ_d of its centre; ball spall: its initial spin angle; rad
-S_SPIN = 9  # ball spall: spin angle per shaft angle, BSF/f_s
-S_PITCHES = 10  # race spall: balls per rad of the race, Nb/2π
-S_ARC_PITCH = 11  # race spall: arc length between two balls' contacts, 2π R/Nb, m
-S_N = 12
+#: the fault tables of a set of bearings as the compiled kernels take them (built by
+#: :func:`.faults.fault_tables`): ``faulted`` (nb: 1 if a fault offsets the balls),
+#: ``deviations`` ΔD_j (nb × Nb, m), ``spalls`` (nb × 3 parts × SP_N), ``waviness``
+#: (nb × 2 races × L orders × (1 + 2 Nb))
+FaultArrays = namedtuple("FaultArrays", ("faulted", "deviations", "spalls", "waviness"))
+
+# the rows of a bearing's spall table: its parts, in the order of config.SPALL_PARTS
+PART_OUTER_RACE, PART_INNER_RACE, PART_BALL = 0, 1, 2
+# the columns of a spall row
+SP_DEPTH = 0  # depth, m (0: no spall)
+SP_WIDTH = 1  # arc width when its growth starts, m
+SP_GROWTH = 2  # width growth, m/s
+SP_MAXW = 3  # largest width, m (0: no limit)
+SP_HALF_SINE = 4  # 1: half-sine profile, 0: rectangular
+SP_RADIUS = 5  # radius of the arc: R_o, R_i or D_b/2, m
+SP_DB = 6  # ball diameter D_b, m
+SP_BALL = 7  # ball spall: its ball's index j
+SP_ANGLE = 8  # race spall: the angle ψ_d of its centre; ball spall: its initial spin angle; rad
+SP_SPIN = 9  # ball spall: spin angle per shaft angle, BSF/f_s
+SP_PITCHES = 10  # race spall: balls per rad of the race, Nb/2π
+SP_ARC_PITCH = 11  # race spall: arc length between two balls' contacts, 2π R/Nb, m
+SP_START = 12  # time its growth starts (the spall was set), s
+SP_N = 13
 
 #: load–deflection exponent n of a ball (point) contact, P = K̄ δ^n (Eq 29)
 HERTZ_EXPONENT = 1.5
@@ -134,17 +142,29 @@ def _contact(rings, offsets, b, j, cos_psi, sin_psi, x, y, z, tx, ty, rm, sa0, s
     return c, s, sr * inv_s, sa * inv_s, big_s, big_s - so + offsets[b, j]
 
 
+def spall_extent(width: float, growth_rate: float, max_width: float, depth: float,
+                 ball_diameter: float, elapsed: float) -> tuple[float, float]:
+    """(w, λ_max) of a spall ``elapsed`` s after its growth started: the arc width
+    w = min(width + growth_rate · elapsed, max_width) (no limit if max_width is 0) and the
+    depth a ball reaches, λ_max = min(depth, D_b/2 − √(D_b²/4 − w²/4)) (CONVENTIONS.md,
+    "Faults and sensors"), m. Plain Python here (the twin's diagnostics, the dataset's
+    labels); compiled into the kernels as :func:`_spall_extent`."""
+    w = width + growth_rate * elapsed
+    if max_width > 0.0 and w > max_width:
+        w = max_width
+    wc = w if w < ball_diameter else ball_diameter
+    lam = 0.5 * ball_diameter - math.sqrt(0.25 * (ball_diameter * ball_diameter - wc * wc))
+    return w, lam if lam < depth else depth
+
+
+_spall_extent = njit(**JIT, fastmath=FASTMATH, inline="always")(spall_extent)
+
+
 @njit(**JIT, fastmath=FASTMATH, inline="always")
 def _spall_size(spalls, b, k, t):
-    """(w, λ_max) of spall k of bearing b at time t (s): its width w = min(w_0 + ẇ t, w_max)
-    and depth λ_max = min(depth, D_b/2 − √(D_b²/4 − w²/4)) (a ball cannot reach deeper), m."""
-    w = spalls[b, k, S_WIDTH] + spalls[b, k, S_GROWTH] * t
-    if spalls[b, k, S_MAXW] > 0.0 and w > spalls[b, k, S_MAXW]:
-        w = spalls[b, k, S_MAXW]
-    db = spalls[b, k, S_DB]
-    wc = w if w < db else db
-    lam = 0.5 * db - math.sqrt(0.25 * (db * db - wc * wc))
-    return w, lam if lam < spalls[b, k, S_DEPTH] else spalls[b, k, S_DEPTH]
+    """(w, λ_max) of spall k of bearing b at time t (s), m (:func:`spall_extent`)."""
+    return _spall_extent(spalls[b, k, SP_WIDTH], spalls[b, k, SP_GROWTH], spalls[b, k, SP_MAXW],
+                         spalls[b, k, SP_DEPTH], spalls[b, k, SP_DB], t - spalls[b, k, SP_START])
 
 
 @njit(**JIT, fastmath=FASTMATH, inline="always")
@@ -154,7 +174,7 @@ def _spall_drop(spalls, b, k, w, lam, arc):
     λ_max cos(π arc/w), s = arc + w/2; 0 outside the width."""
     if not abs(arc) < 0.5 * w:
         return 0.0
-    if spalls[b, k, S_HALF_SINE] != 0.0:
+    if spalls[b, k, SP_HALF_SINE] != 0.0:
         return lam * math.cos(math.pi * arc / w)
     return lam
 
@@ -185,7 +205,7 @@ def fault_offsets(params, rings, fd, offsets, b, cos_psi, sin_psi, psi, cos_phi,
     φs, met by the outer race at θ_b ≡ 0 and by the inner race at θ_b ≡ π (an arc of
     2w/D_b). CONVENTIONS.md, "Faults and sensors". A race spall is looked for under the balls
     nearest its centre only (found from the angles, no per-ball test)."""
-    _, deviations, spalls, wavy = fd
+    deviations, spalls, wavy = fd.deviations, fd.spalls, fd.waviness
     n = int(params[b, P_NB])
     nbmax = (wavy.shape[3] - 1) // 2
     for j in range(n):
@@ -202,7 +222,7 @@ def fault_offsets(params, rings, fd, offsets, b, cos_psi, sin_psi, psi, cos_phi,
                 offsets[b, j] += pc * wavy[b, race, m, 1 + j] - ps * wavy[b, race, m,
                                                                             1 + nbmax + j]
     _race_spalls(spalls, offsets, b, n, psi, phi, t)
-    if spalls[b, SPALL_BALL, S_DEPTH] > 0.0:
+    if spalls[b, PART_BALL, SP_DEPTH] > 0.0:
         _ball_spall(spalls, offsets, b, phi, t)
 
 
@@ -212,7 +232,7 @@ def race_spall_offsets(params, rings, fd, offsets, b, cos_psi, sin_psi, psi, cos
     """:func:`fault_offsets` of a bearing whose only faults that offset the balls are race
     spalls (no diameter deviations, waviness or ball spall): the same offsets, compiled
     without the code of the others (``FaultTables.race_spalls_only``)."""
-    spalls = fd[2]
+    spalls = fd.spalls
     n = int(params[b, P_NB])
     for j in range(n):
         offsets[b, j] = 0.0
@@ -224,13 +244,13 @@ def _race_spalls(spalls, offsets, b, n, psi, phi, t):
     """offsets[b, j] −= λ_j of the race spalls of bearing b (n balls) at cage angle ``psi``,
     shaft angle ``phi`` (rad) and time t (s) (:func:`fault_offsets`)."""
     for k in range(2):  # race spalls
-        if spalls[b, k, S_DEPTH] <= 0.0:
+        if spalls[b, k, SP_DEPTH] <= 0.0:
             continue
         # the centre ψ_d (outer), φs + ψ_d (inner) relative to ψc, in ball pitches 2π/Nb
-        rel = (spalls[b, k, S_ANGLE] - psi + (phi if k == SPALL_INNER else 0.0)) * spalls[
-            b, k, S_PITCHES]
+        rel = (spalls[b, k, SP_ANGLE] - psi + (phi if k == PART_INNER_RACE else 0.0)) * spalls[
+            b, k, SP_PITCHES]
         nearest = math.floor(rel + 0.5)  # ball j sits at ψc + j·2π/Nb
-        arc = spalls[b, k, S_ARC_PITCH]
+        arc = spalls[b, k, SP_ARC_PITCH]
         w, lam = _spall_size(spalls, b, k, t)
         reach = int(0.5 * w / arc) + 1
         j = int(nearest - n * math.floor(nearest / n)) - reach  # the first ball looked at
@@ -244,15 +264,15 @@ def _race_spalls(spalls, offsets, b, n, psi, phi, t):
 def _ball_spall(spalls, offsets, b, phi, t):
     """offsets[b, j] −= λ of the spall on ball j (:func:`fault_offsets`); compiled apart, as
     it is rare."""
-    w, lam = _spall_size(spalls, b, SPALL_BALL, t)
-    j = int(spalls[b, SPALL_BALL, S_BALL])
-    theta = spalls[b, SPALL_BALL, S_ANGLE] + spalls[b, SPALL_BALL, S_SPIN] * phi
+    w, lam = _spall_size(spalls, b, PART_BALL, t)
+    j = int(spalls[b, PART_BALL, SP_BALL])
+    theta = spalls[b, PART_BALL, SP_ANGLE] + spalls[b, PART_BALL, SP_SPIN] * phi
     turns = theta / (2.0 * math.pi)
     outer = turns - math.floor(turns + 0.5)  # θ_b − 0 and θ_b − π in (−½, ½] turns
     inner = turns - 0.5 - math.floor(turns)
-    arc = 2.0 * math.pi * spalls[b, SPALL_BALL, S_RADIUS]
-    offsets[b, j] -= (_spall_drop(spalls, b, SPALL_BALL, w, lam, arc * outer)
-                      + _spall_drop(spalls, b, SPALL_BALL, w, lam, arc * inner))
+    arc = 2.0 * math.pi * spalls[b, PART_BALL, SP_RADIUS]
+    offsets[b, j] -= (_spall_drop(spalls, b, PART_BALL, w, lam, arc * outer)
+                      + _spall_drop(spalls, b, PART_BALL, w, lam, arc * inner))
 
 
 @njit(**JIT, fastmath=FASTMATH, inline="always")
@@ -261,7 +281,7 @@ def bearing_offsets(offsets_of, params, rings, fd, offsets, trig, cage, rates, d
     time) of every faulted bearing; trig as in :func:`rotor_load`, trig[0] = (cos φs, sin φs);
     the cage angles cage[b] + rates[b]·dt (rad)."""
     for b in range(params.shape[0]):
-        if fd[0][b] != 0.0:
+        if fd.faulted[b] != 0.0:
             offsets_of(params, rings, fd, offsets, b, trig[1 + b, 0], trig[1 + b, 1],
                        cage[b] + rates[b] * dt, trig[0, 0], trig[0, 1], phi, t)
 

@@ -75,6 +75,7 @@ from ..config import (
     SENSOR_NAMES_SPEC,
     SENSOR_PREFIX,
     SENSOR_SPECS,
+    BearingConfig,
     SpindleConfig,
     global_spec,
     parse_parameters,
@@ -261,10 +262,13 @@ class SpindleSimNode(StoppableNode):
         self._publish_config()
         text = "set " + ", ".join(f"{p.name} = {p.value!r}" for p in params)
         if changed:
-            t = self._sim.time
-            text += f" from t = {t:.6f} s; faults: " + "; ".join(
-                f"{b.name}: {fault_summary(b.faults, t) or 'none'}" for b in self.config.bearings)
+            text += f" from t = {self._sim.time:.6f} s; faults: " + "; ".join(
+                f"{b.name}: {self._fault_summary(b) or 'none'}" for b in self.config.bearings)
         self.get_logger().info(text)
+
+    def _fault_summary(self, bearing: BearingConfig) -> str:
+        """The bearing's faults as /diagnostics states them, its spalls' widths now."""
+        return fault_summary(bearing.faults, self._sim.spall_widths(bearing.name))
 
     def _publish_config(self) -> None:
         """The configuration with every bearing's characteristic frequencies at α_p."""
@@ -436,7 +440,7 @@ class SpindleSimNode(StoppableNode):
             level, message = DiagnosticStatus.WARN, "; ".join(warnings)
         elif requested == 0.0:
             message += " (as fast as possible)"
-        faults = {b.name: fault_summary(b.faults, self._sim.time) for b in self.config.bearings}
+        faults = {b.name: self._fault_summary(b) for b in self.config.bearings}
         faults = {name: text for name, text in faults.items() if text}
         if faults and level != DiagnosticStatus.ERROR:
             message += f"; simulated faults on {', '.join(faults)}"
