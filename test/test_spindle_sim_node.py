@@ -495,6 +495,30 @@ def test_fault_set_at_runtime_acts_from_the_next_sample_as_offline():
     assert ref_acc[k:, 1].std() > 10.0 * ref_acc[:k, 1].std()
 
 
+def test_a_twin_started_with_a_fault_is_the_twin_given_it_while_running():
+    """The twin started with an outer-race spall in its parameters publishes the bearing loads
+    and accelerometer readings of the offline simulator started healthy and given the same
+    fault while running (at t = 0): the preload reaction and the rest state are the healthy
+    bearings' whichever way the fault arrives."""
+    cfg = load_config().with_parameters(real_time_factor=2.0)
+    spall = {DEPTH: 2.0e-5, "bearings.left.faults.outer_race.position_deg": 0.0}
+    faulty = cfg.with_parameters(**spall)
+    with Graph({"real_time_factor": 2.0, **spall}) as g:
+        g.wait_for_span(0.1, topics.ACCELEROMETERS)
+        assert config_from_yaml(g.config()) == faulty
+        _, loads = g.rows(topics.BEARING_LOADS)
+        _, acc = g.rows(topics.ACCELEROMETERS)
+    i_l, i_a = round(loads[0, 0] * FS), round(acc[0, 0] * FS)
+    end = min(i_l + loads.shape[0], i_a + acc.shape[0])
+    sim = Simulator(cfg)
+    sim.set_faults(faulty)
+    ref = sim.run(end)
+    np.testing.assert_allclose(loads[:end - i_l, 1:], ref.bearing_loads[i_l:].reshape(
+        end - i_l, -1), rtol=1e-9, atol=1e-6)
+    np.testing.assert_allclose(acc[:end - i_a, 1:], ref.accelerometers[i_a:], rtol=1e-9,
+                               atol=1e-6)
+
+
 def test_bad_runtime_faults_are_refused_with_the_reason_and_related_ones_set_together():
     """A ball index beyond ball_count, a negative depth, waviness orders without their
     amplitudes are refused naming the parameter; orders, amplitudes and phases set in one

@@ -6,7 +6,9 @@ fixed-step RK4.
 
 (Eqs 17, 18, 30–31, 52, 56–58). F_b is the elastic + damping load of bearing b on its outer ring
 from :mod:`.kernel`; its preload reaction F_b(0) is balanced inside the bearing arrangement, so
-q = 0 is the preloaded, externally unloaded state. The shaft angle φs = ∫Ωs dt and each cage angle
+q = 0 is the preloaded, externally unloaded state. F_b(0), the housing sensors' reference
+F^b_d(0) and the rest state (static equilibrium) are the healthy bearings', whatever the
+faults: a fault set at the start and one set at run time give the same run. The shaft angle φs = ∫Ωs dt and each cage angle
 ψc = (Ωc/Ωs)·φs are integrated, so a speed change between batches is continuous.
 ``contact_model: quasi_linear`` replaces the bracket by K^cg(q, ψc) q + D^cg(q, ψc) q̇ (Eq 67),
 ``coupling: diagonal`` by the diagonals (K_inc, D_inc); ``cage_rotation: false`` freezes ψc = 0
