@@ -15,7 +15,7 @@ spindle_sim:
       mass: 5.5                    # Table 6: shaft mass m
       inertia_diametral: 0.05177   # Table 6: I_d about X_s / Y_s
       inertia_polar: 0.0044        # Table 6: I_p about Z_s
-      gravity: [0.0, -9.81, 0.0]   # ASSUMED: horizontal spindle, Y_s up (CONVENTIONS.md); 54 N weight as in Section 3.4.1
+      gravity: [0.0, -9.81, 0.0]   # ASSUMED: horizontal spindle, Y_s up (docs/conventions.md); 54 N weight as in Section 3.4.1
       eccentricity_a: 18.0e-6      # Section 3.4 (response studies of this spindle): μa = μb = 18 µm
       eccentricity_b: 18.0e-6      # as eccentricity_a
       static_force: [0.0, 0.0, 0.0, 0.0, 0.0]  # no belt pull or other constant load in Table 6

@@ -1,6 +1,6 @@
 """The characteristic frequencies of an angular contact ball bearing in closed form, from the
 geometry of the configuration alone: an independent reference for the tests (the kinematics of
-Harris, Rolling Bearing Analysis, as written in CONVENTIONS.md)."""
+Harris, Rolling Bearing Analysis, as written in docs/conventions.md)."""
 from __future__ import annotations
 
 import math

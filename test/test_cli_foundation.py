@@ -92,7 +92,7 @@ def test_bearing_stiffness_json_acbb_7039():
     ("grinding_spindle.yaml", "right", [30.0, -50.0, 150.0, 0.8, -0.5]),
 ])
 def test_bearing_stiffness_displacement_carries_the_load(config, bearing, load):
-    """CONVENTIONS: 'a bearing carrying a load L' is the q^b with F^b(q^b) = L (preload
+    """docs/conventions.md: 'a bearing carrying a load L' is the q^b with F^b(q^b) = L (preload
     reaction included), tilt moments too."""
     res = cli("bearing_stiffness", "--config", CONFIG / config, "--bearing", bearing,
               "--load", *load, "--json")

@@ -180,7 +180,7 @@ def test_unreadable_files_give_one_line(tmp_path, content):
 def test_characteristic_frequencies_ride_along_in_the_config_text_and_are_ignored_on_reading():
     """to_yaml's characteristic_frequencies block (spindle_config) reads back with
     frequencies_from_yaml, and parse_parameters ignores it (derived values); the block is the
-    closed form of CONVENTIONS.md at the operating contact angle α_p."""
+    closed form of docs/conventions.md at the operating contact angle α_p."""
     import math
 
     from rotor_bearing_sim.config import config_from_yaml, frequencies_from_yaml, to_yaml

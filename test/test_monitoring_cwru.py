@@ -3,29 +3,22 @@ SKF 6205, 0 hp): the analysis, with the same settings for every file and the ban
 Fast Kurtogram, finds BPFO in the outer-race record 130, BPFI in the inner-race record 105
 (≥ 10 dB above the floor, within 1 % of CWRU's multiples of f_s), and nothing in the normal
 record 97 (sampled at 48 kHz); in each whole record and in each of its halves."""
-from pathlib import Path
-
 import pytest
+from real_data import CWRU, CWRU_ORDERS, needs_cwru
 from scipy.io import loadmat
 
 from rotor_bearing_sim.monitoring import FaultFrequencies, Thresholds, analyse
 
-DATA = Path(__file__).resolve().parents[2] / "shared" / "data" / "cwru"
-if not DATA.is_dir():
-    DATA = Path("/work/shared/data/cwru")
-pytestmark = pytest.mark.skipif(not DATA.is_dir(), reason="CWRU records not available")
-
-# CWRU's fault frequencies of the SKF 6205, multiples of the shaft frequency
-MULTIPLES = {"bpfi": 5.4152, "bpfo": 3.5848, "ftf": 0.39828, "bsf": 2.357}
+pytestmark = needs_cwru
 
 
 def record(number: int):
     """Drive-end signal (g), sampling rate (Hz, from CWRU's README) and fault frequencies."""
-    data = loadmat(DATA / f"{number}.mat")
+    data = loadmat(CWRU / f"{number}.mat")
     key = f"X{number:03d}"
     f_s = float(data[f"{key}RPM"].item()) / 60.0
-    freqs = FaultFrequencies(f_s, MULTIPLES["ftf"] * f_s, MULTIPLES["bpfo"] * f_s,
-                             MULTIPLES["bpfi"] * f_s, MULTIPLES["bsf"] * f_s)
+    freqs = FaultFrequencies(f_s, CWRU_ORDERS["ftf"] * f_s, CWRU_ORDERS["bpfo"] * f_s,
+                             CWRU_ORDERS["bpfi"] * f_s, CWRU_ORDERS["bsf"] * f_s)
     return data[f"{key}_DE_time"][:, 0], 48000.0 if number == 97 else 12000.0, freqs
 
 

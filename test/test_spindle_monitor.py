@@ -16,6 +16,7 @@ from diagnostic_msgs.msg import DiagnosticArray
 from geometry_msgs.msg import Wrench
 from rcl_interfaces.srv import SetParameters
 from rclpy.parameter import Parameter
+from real_data import CWRU, CWRU_ORDERS, needs_cwru
 from ros_harness import LATCHED, Nodes, Probe, stop_node, wait_until
 from std_msgs.msg import Float64MultiArray, String
 
@@ -27,11 +28,6 @@ LATENCY_S, SLACK_S = WINDOW_S + 2 * UPDATE_S, 1.5
 #: the twin's start: longer with a cold compiled-kernel cache (a changed kernel) on a busy machine
 STARTUP_S = 180.0
 FAULTY = ("WARN", "ERROR")
-CWRU = Path(__file__).resolve().parents[2] / "shared" / "data" / "cwru"
-if not CWRU.is_dir():
-    CWRU = Path("/work/shared/data/cwru")
-#: CWRU's fault frequencies of the SKF 6205 (its README), multiples of the shaft frequency
-CWRU_ORDERS = {"ftf": 0.39828, "bpfo": 3.5848, "bpfi": 5.4152, "bsf": 2.357}
 
 
 class Session:
@@ -166,7 +162,7 @@ def publish_record(probe: Probe, topic: str, x: np.ndarray, fs: float,
     return thread
 
 
-@pytest.mark.skipif(not CWRU.is_dir(), reason="CWRU records not available")
+@needs_cwru
 @pytest.mark.parametrize("number", [130, 97])
 def test_cwru_record_through_the_node(number, tmp_path):
     x, fs, rpm = cwru(number)

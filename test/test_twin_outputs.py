@@ -1,12 +1,13 @@
 """What the twin's tools hand out about faults, sensors and fault frequencies: spindle_simulate's
 npz (accelerometers), spindle_modes' characteristic frequencies at α_p (closed form of
-CONVENTIONS.md), the accelerometer unit of a log's columns, the /diagnostics fault text, and the
-README's fault and sensor tables against the schema."""
+docs/conventions.md), the accelerometer unit of a log's columns, the /diagnostics fault text,
+and the README's parameter, fault and sensor tables against the schema."""
 from __future__ import annotations
 
 import json
 import math
 import re
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -15,8 +16,10 @@ from reference_lines import axial_preload, bearing_lines
 
 from rotor_bearing_sim.cli import spindle_modes, spindle_simulate
 from rotor_bearing_sim.config import (
+    BEARING_SPECS,
     FAULT_SPECS,
     FREQUENCY_KEYS,
+    GLOBAL_SPECS,
     SENSOR_SPECS,
     AccelerometerConfig,
     config_from_yaml,
@@ -151,3 +154,43 @@ def test_readme_fault_and_sensor_tables_follow_the_schema():
         if spec.default is not None:
             assert f"| {getattr(default, spec.name):g} |" in row, row
     assert "`sensors.accelerometers.names`" in sensors
+
+
+def _readme_value(cell: str, kind: type):
+    """A default as the README writes it ('1e-4', '−9.81', '[left, right]', '`full`')."""
+    text = cell.strip().strip("`").replace("−", "-")
+    if kind is list:
+        items = [v.strip() for v in text.strip("[]").split(",") if v.strip()]
+        return [float(v) if re.fullmatch(r"[-+.\de]+", v) else v for v in items]
+    if kind is bool:
+        return {"true": True, "false": False}[text]
+    return kind(float(text)) if kind in (int, float) else text
+
+
+def test_readme_parameter_table_follows_the_schema():
+    """Every parameter of the twin's schema (the global ones and each bearing's) has its row in
+    the README's spindle_sim table, by its full name, with the schema's default, unit and
+    whether it may change at run time; the faults and sensors rows point to their tables."""
+    rows = {}
+    for row in _table("### Parameters of `spindle_sim`").splitlines()[2:]:
+        cells = [c.strip() for c in row.strip().strip("|").split("|")]
+        rows[cells[0]] = cells[1:]
+    specs = [*GLOBAL_SPECS, *(replace(s, name=f"bearings.<name>.{s.name}")
+                              for s in BEARING_SPECS)]
+    for spec in specs:
+        assert f"`{spec.name}`" in rows, f"{spec.name} has no row"
+        default, unit, runtime, meaning = rows[f"`{spec.name}`"]
+        if spec.default is None:
+            assert default == "required", spec.name
+        else:
+            assert _readme_value(default, spec.kind) == spec.default, (spec.name, default)
+        assert unit == (spec.unit or "–"), (spec.name, unit)
+        assert (runtime == "yes") == (not spec.read_only), (spec.name, runtime)
+        assert meaning, spec.name
+    assert "`bearings.<name>.faults.…`" in rows
+    assert rows["`bearings.<name>.faults.…`"][2] == "yes"
+    assert any(name.startswith("`sensors.accelerometers.names`") for name in rows)
+    listed = {spec.name for spec in specs}
+    extra = [n for n in rows if n.strip("`") not in listed and ".faults." not in n
+             and "sensors." not in n]
+    assert not extra, f"rows of no parameter: {extra}"

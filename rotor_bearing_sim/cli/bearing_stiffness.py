@@ -2,7 +2,7 @@
 stiffness K^b, ball loads and contact angles there (Section 3.1, Eqs 25-31, Appendix A).
 
 "Carrying a load L" means the displacement q^b at which the elastic load on the outer ring
-F^b(q^b) equals L (CONVENTIONS.md): L is the total, any preload reaction included.
+F^b(q^b) equals L (docs/conventions.md): L is the total, any preload reaction included.
 """
 from __future__ import annotations
 

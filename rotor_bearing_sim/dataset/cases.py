@@ -104,7 +104,7 @@ def _kinds(b: BearingConfig) -> list[str]:
 
 def effective_depth(depth: float, width: float, ball_diameter: float) -> float:
     """The depth a ball of diameter D_b reaches in a spall of arc width w (m):
-    min(depth, D_b/2 − √(D_b²/4 − w²/4)) (CONVENTIONS.md, "Faults and sensors")."""
+    min(depth, D_b/2 − √(D_b²/4 − w²/4)) (docs/conventions.md, "Faults and sensors")."""
     w = min(width, ball_diameter)
     return min(depth, ball_diameter / 2.0 - math.sqrt(ball_diameter ** 2 / 4.0 - w * w / 4.0))
 

@@ -1,8 +1,8 @@
 """An angular contact ball bearing: geometry, Hertz constant, preload, kinematics, and its
 load, stiffness K^b and damping D^b through the compiled kernel (:mod:`.kernel`).
 
-Frames, signs and the meaning of a load follow CONVENTIONS.md: F^b is the load the shaft's motion
-produces on the outer ring, in X_s Y_s Z_s, as [Fx, Fy, Fz, Mx, My] (N, N·m).
+Frames, signs and the meaning of a load follow docs/conventions.md: F^b is the load the shaft's
+motion produces on the outer ring, in X_s Y_s Z_s, as [Fx, Fy, Fz, Mx, My] (N, N·m).
 """
 from __future__ import annotations
 
@@ -21,7 +21,7 @@ from .hertz import combined_constant, raceway_constants
 
 @dataclass(frozen=True)
 class CharacteristicFrequencies:
-    """Bearing defect frequencies at one shaft speed, Hz (CONVENTIONS.md)."""
+    """Bearing defect frequencies at one shaft speed, Hz (docs/conventions.md)."""
 
     shaft: float  # f_s
     cage: float  # f_c = f_s/2 (1 − D_b cos α_o / d_m)
@@ -117,7 +117,7 @@ class Bearing:
     # --- kinematics -------------------------------------------------------------------------
     def frequencies(self, speed_rpm: float, contact_angle: float | None = None
                     ) -> CharacteristicFrequencies:
-        """f_s, f_c, BPFO, BPFI, BSF (Hz) at ``speed_rpm`` with the formulas of CONVENTIONS.md
+        """f_s, f_c, BPFO, BPFI, BSF (Hz) at ``speed_rpm`` with the formulas of docs/conventions.md
         at ``contact_angle`` (rad; default the free angle α_o, as the kernel's cage speed of
         Eq 19; :meth:`operating_frequencies` uses α_p)."""
         f_s = speed_rpm / 60.0
@@ -130,7 +130,7 @@ class Bearing:
 
     def operating_frequencies(self, speed_rpm: float) -> CharacteristicFrequencies:
         """The characteristic frequencies at the operating contact angle α_p of the preloaded
-        bearing (CONVENTIONS.md: where fault bands are placed), Hz."""
+        bearing (docs/conventions.md: where fault bands are placed), Hz."""
         return self.frequencies(speed_rpm, self.preload_contact_angle)
 
     # --- loads ------------------------------------------------------------------------------

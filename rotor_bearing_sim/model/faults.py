@@ -1,7 +1,7 @@
 """Bearing faults as the kernel sees them: the fault tables of :func:`.kernel.fault_offsets`
 built from each bearing's :class:`~rotor_bearing_sim.config.BearingFaults`, and the cage slip.
 
-A fault changes a ball's deformation only, δ_j → δ_j − λ_j + w_j + ΔD_j (CONVENTIONS.md,
+A fault changes a ball's deformation only, δ_j → δ_j − λ_j + w_j + ΔD_j (docs/conventions.md,
 "Faults and sensors"). Geometry at the operating contact angle α_p (preload): contact radii
 R_o = (d_m + D_b cos α_p)/2, R_i = (d_m − D_b cos α_p)/2. The ball spin angle turns at BSF
 relative to the cage, BSF/f_s = d_m/(2 D_b) (1 − (D_b cos α_o/d_m)²) with the free angle α_o,

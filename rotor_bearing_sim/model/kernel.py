@@ -5,7 +5,7 @@ modal analysis and the published K^cg — calls :func:`bearing_load` here. Compi
 (nopython, cached).
 
 Per ball j at the fixed-frame angle ψ_j = ψc + φ_j, φ_j = 2π(j−1)/Nb (Eqs 26–29,
-CONVENTIONS.md):
+docs/conventions.md):
 
     S_a = z + w_o + r_m(θx sin ψ_j − θy cos ψ_j) + S_o sin α_o,
     S_r = x cos ψ_j + y sin ψ_j + S_o cos α_o,
@@ -34,7 +34,7 @@ law, :func:`_along` the vectors e_j, u_j and the ball's load in q^b space. A fau
 δ_j in :func:`_contact` only (see there); the load law and everything built on it follow.
 
 A fault enters as a per-ball offset of the deformation, δ_j = S_j − S_o + o_j with
-o_j = −λ_j + w_j + ΔD_j (CONVENTIONS.md, "Faults and sensors"): :func:`fault_offsets` fills
+o_j = −λ_j + w_j + ΔD_j (docs/conventions.md, "Faults and sensors"): :func:`fault_offsets` fills
 ``offsets[b, j]`` from the fault tables of :mod:`.faults` at the angles and time of a call (a
 healthy bearing's offsets stay 0). o_j does not depend on q^b, so K^b and D^b keep their forms.
 
@@ -123,7 +123,7 @@ def _contact(rings, offsets, b, j, cos_psi, sin_psi, x, y, z, tx, ty, rm, sa0, s
 
     The one place a ball's deformation δ_j is formed: the force, K^b, D^b and the ball states
     all take it from here. A fault's per-ball offset o_j = offsets[b, j] enters here and
-    nowhere else, δ_j = S_j − S_o − λ_j + w_j + ΔD_j (CONVENTIONS.md, "Faults and sensors");
+    nowhere else, δ_j = S_j − S_o − λ_j + w_j + ΔD_j (docs/conventions.md, "Faults and sensors");
     it does not depend on q^b, so ∂δ_j/∂q^b = e_j and the forms of K^b and D^b stay as they
     are."""
     c, s = _ball_angle(rings, b, j, cos_psi, sin_psi)
@@ -183,7 +183,7 @@ def fault_offsets(params, rings, fd, offsets, b, cos_psi, sin_psi, psi, cos_phi,
     under the ball: an outer-race spall at the fixed-frame angle ψ_d, an inner-race spall at
     φs + ψ_d (an arc of w/R_o, w/R_i), a spall on ball j at spin angle θ_b = θ_b0 + (BSF/f_s)
     φs, met by the outer race at θ_b ≡ 0 and by the inner race at θ_b ≡ π (an arc of
-    2w/D_b). CONVENTIONS.md, "Faults and sensors". A race spall is looked for under the balls
+    2w/D_b). docs/conventions.md, "Faults and sensors". A race spall is looked for under the balls
     nearest its centre only (found from the angles, no per-ball test)."""
     _, deviations, spalls, wavy = fd
     n = int(params[b, P_NB])

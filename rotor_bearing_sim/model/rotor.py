@@ -150,7 +150,7 @@ class Rotor:
 
     def operating_frequencies(self, speed_rpm: float) -> dict[str, dict[str, float]]:
         """Every bearing's characteristic frequencies at the operating contact angle α_p
-        (CONVENTIONS.md: where fault bands go), as ``spindle_config`` carries them:
+        (docs/conventions.md: where fault bands go), as ``spindle_config`` carries them:
         {bearing: {contact_angle_deg (deg), f_s, f_c (= FTF), bpfo, bpfi, bsf (Hz)}}."""
         out = {}
         for name, b in zip(self.bearing_names, self.bearings):

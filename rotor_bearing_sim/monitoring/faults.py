@@ -26,7 +26,7 @@ FAULTS: dict[str, tuple[str, str]] = {"bpfo": ("outer race", "BPFO"),
 
 @dataclass(frozen=True)
 class FaultFrequencies:
-    """A bearing's characteristic frequencies at one speed, Hz (CONVENTIONS.md): shaft f_s,
+    """A bearing's characteristic frequencies at one speed, Hz (docs/conventions.md): shaft f_s,
     cage f_c (= FTF), BPFO, BPFI and ball spin BSF."""
 
     f_s: float

@@ -1,7 +1,7 @@
 """The runs behind the fault signatures, shared by the report's fault section and the fault
 tests: the default spindle (grinding spindle of Table 6) with a defect on one bearing, its
 housing accelerometers, its bearing loads and its stiffness, and the characteristic frequencies
-at the operating contact angle α_p (CONVENTIONS.md, "Faults and sensors").
+at the operating contact angle α_p (docs/conventions.md, "Faults and sensors").
 
 Faults and options are configuration overrides (``name:=value``, as ``--param``), so a run is
 ``record(spall('outer_race') + cage_slip(), seconds)``. SI units, Hz.

@@ -1,15 +1,15 @@
 """The paper's numbers, typed once: tables, values read off or quoted with the figures, the cases
 of its studies (Section 3), and the tolerances within which the reproduction counts as agreeing.
 
-Paper: "Time-varying total stiffness matrix of a rigid machine spindle-angular contact ball
-bearings assembly" (``shared/paper/spindle-acbb-time-varying-stiffness.md``). SI units, Hz.
+Paper: :data:`CITATION` (cited in full in ``docs/conventions.md``). SI units, Hz.
 """
 from __future__ import annotations
 
 from dataclasses import dataclass
 
-TITLE = ("Time-varying total stiffness matrix of a rigid machine spindle-angular contact ball "
-         "bearings assembly (shared/paper/spindle-acbb-time-varying-stiffness.md)")
+CITATION = ("F. M. A. El-Saeidy, \"Time-varying total stiffness matrix of a rigid machine "
+            "spindle-angular contact ball bearings assembly: Theory and analytical/experimental "
+            "verifications\", Shock and Vibration 18 (2011) 641–670, doi:10.3233/SAV-2010-0588")
 
 
 # --- Tables 8-10: natural frequencies of the grinding spindle (Table 6, 100 N preload) ---------
