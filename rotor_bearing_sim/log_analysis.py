@@ -8,7 +8,8 @@ window's start (:func:`model.studies.spindle_lines`). What ``spindle_fft`` print
 from __future__ import annotations
 
 import os
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
+from typing import Sequence
 
 import numpy as np
 
@@ -27,6 +28,8 @@ from .model.studies import Mode
 #: fewest samples in a window
 MIN_SAMPLES = 16
 DEFAULT_COLUMN = "y"
+#: the bearing lines' relative spread per unit of cage slip (its standard deviation): ±2σ
+SLIP_SPREAD = 2.0
 
 
 @dataclass(frozen=True)
@@ -125,6 +128,72 @@ def _sample_rate(topic: str, t: np.ndarray, source: str, warnings: list[str]) ->
     return (t.size - 1) / float(t[-1] - t[0])
 
 
+class _Widths:
+    """How far from a line (Hz) a peak still sits on it: ``bins_hz`` (a few frequency bins)
+    for the shaft's harmonics, which the cage does not move; for the bearing lines, their
+    sidebands and the natural frequencies (seen through the bearing lines that cross them)
+    also ``spread`` × the line's frequency, the smearing of a slipping cage."""
+
+    def __init__(self, bins_hz: float, spread: float):
+        self.bins_hz, self.spread = bins_hz, spread
+
+    def of(self, name: str, f_hz: float) -> float:
+        if spectra.line_family(name) == "shaft":
+            return self.bins_hz
+        return max(self.bins_hz, self.spread * f_hz)
+
+    def around(self, f_hz: float) -> float:
+        """Peaks closer than this to a larger one are the same smeared line."""
+        return max(self.bins_hz, self.spread * f_hz)
+
+
+def _distinct(peaks: list[Peak], widths: _Widths) -> list[Peak]:
+    """The peaks (largest first), each dropped that lies within :meth:`_Widths.around` of a
+    larger one kept: one peak per line however many local maxima a smeared line has."""
+    kept: list[Peak] = []
+    for p in peaks:
+        if all(abs(p.frequency_hz - k.frequency_hz) > widths.around(k.frequency_hz)
+               for k in kept):
+            kept.append(p)
+    return kept
+
+
+def _harmonics_present(peaks: Sequence[Peak], lines: dict[str, float],
+                       widths: _Widths) -> dict[str, float]:
+    """``lines`` with every harmonic n·f_o (BPFO) beyond those listed that a peak sits on,
+    named as :func:`model.spectra.characteristic_lines` names them ('9f_o', 'left.12f_o')."""
+    out = dict(lines)
+    fundamentals = {n: v for n, v in lines.items() if n.rsplit(".", 1)[-1] == "f_o"}
+    for p in peaks:
+        for name, f in fundamentals.items():
+            prefix, _, base = name.rpartition(".")
+            n = round(p.frequency_hz / f)
+            harmonic = f"{prefix + '.' if prefix else ''}{n}{base}"
+            if n > 1 and harmonic not in out and \
+                    abs(p.frequency_hz - n * f) <= widths.of(harmonic, n * f):
+                out[harmonic] = n * f
+    return dict(sorted(out.items(), key=lambda kv: kv[1]))
+
+
+def _one_per_line(peaks: list[Peak]) -> list[Peak]:
+    """The labelled peaks (largest first) without those named after a line a larger one
+    already carries."""
+    named: set[str] = set()
+    out = []
+    for p in peaks:
+        if p.label not in named:
+            out.append(p)
+            named |= {p.label} - {""}
+    return out
+
+
+def _label(p: Peak, lines: dict[str, float], widths: _Widths) -> Peak:
+    """``p`` named after the nearest line it sits on (:meth:`_Widths.of`), else ''."""
+    near = [(abs(p.frequency_hz - v), n) for n, v in lines.items()
+            if abs(p.frequency_hz - v) <= widths.of(n, v)]
+    return replace(p, label=min(near)[1] if near else "")
+
+
 def analyse(log: McapLog | str | os.PathLike, *, topic: str | None = None,
             column: str | None = None, element: str | None = None,
             start_s: float | None = None, end_s: float | None = None, max_peaks: int = 12,
@@ -134,9 +203,13 @@ def analyse(log: McapLog | str | os.PathLike, *, topic: str | None = None,
     ``accelerometers``; unit m/s² there) of array ``topic`` (default mass_center/pose), or
     of matrix ``element`` ('I,J' as in K_IJ, or two DOF names) of ``topic`` (default
     stiffness/samples if recorded, else stiffness), over [``start_s``, ``end_s``] (s of the
-    signal's time; default all). The ``max_peaks`` largest peaks up to ``f_max`` Hz take the
-    name of the nearest line within ``tolerance_bins`` frequency bins; lines n·f_s, n·f_o up
-    to n = ``harmonics``, f_o ± n·f_s up to n = ``sidebands``. Raises :class:`LogError`."""
+    signal's time; default all). The ``max_peaks`` largest distinct peaks up to ``f_max`` Hz
+    (one per line: the local maxima of a line smeared by cage slip count once) carry the name
+    of the nearest line they sit on, within ``tolerance_bins`` frequency bins, and for the
+    bearing lines also within the spread of the configured cage slip (±``SLIP_SPREAD`` of its
+    standard deviation); lines n·f_s, n·f_o up to n = ``harmonics`` and every higher n·f_o
+    a peak sits on, f_o ± n·f_s up to n = ``sidebands``. Raises
+    :class:`LogError`."""
     if start_s is not None and end_s is not None and not start_s < end_s:
         raise LogError(f"window start {start_s:g} s must be below its end {end_s:g} s")
     if max_peaks < 1 or harmonics < 0 or sidebands < 0 or not tolerance_bins > 0.0:
@@ -176,8 +249,12 @@ def analyse(log: McapLog | str | os.PathLike, *, topic: str | None = None,
                             "publish-time frequencies are not simulation frequencies")
         lines, modes = studies.spindle_lines(cfg, harmonics=harmonics, sidebands=sidebands,
                                              f_max=rate / 2.0)
-    peaks = spectra.find_peaks(freqs, amps, max_peaks=max_peaks, f_max=f_max)
-    peaks = spectra.label_peaks(peaks, lines, tolerance_bins * rate / n)
+    slip = 0.0 if cfg is None else max(b.faults.cage_slip for b in cfg.bearings)
+    widths = _Widths(tolerance_bins * rate / n, SLIP_SPREAD * slip)
+    candidates = _distinct(spectra.find_peaks(freqs, amps, max_peaks=None, f_max=f_max),
+                           widths)
+    lines = _harmonics_present(candidates[:2 * max_peaks], lines, widths)
+    peaks = _one_per_line([_label(p, lines, widths) for p in candidates])[:max_peaks]
     orbit = None if table is None else (table.column("x")[keep], table.column("y")[keep])
     return SignalSpectrum(
         os.fspath(log.path), name, signal, unit, source, t, values, rate, freqs, amps, peaks,

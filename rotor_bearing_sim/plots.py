@@ -26,7 +26,7 @@ from matplotlib.figure import Figure  # noqa: E402
 from matplotlib.transforms import blended_transform_factory  # noqa: E402
 
 from .model import spectra  # noqa: E402
-from .model.spectra import Peak  # noqa: E402
+from .model.spectra import Peak, line_family  # noqa: E402
 
 if TYPE_CHECKING:
     from .envelope_analysis import EnvelopeReport, SensorEnvelope
@@ -51,18 +51,6 @@ def si_scale(values, unit: str) -> tuple[float, str]:
     return 10.0 ** -exp, _PREFIXES[exp] + unit
 
 
-def line_family(name: str) -> str:
-    """'shaft' (n·f_s), 'sideband' (f_o ± n·f_s), 'natural' (f_n*) or 'bearing'."""
-    base = name.rsplit(".", 1)[-1]
-    if base.startswith("f_n"):
-        return "natural"
-    if "f_o" in base and "f_s" in base:
-        return "sideband"
-    if base.endswith("f_s"):
-        return "shaft"
-    return "bearing"
-
-
 def pretty(name: str) -> str:
     """A line name as mathtext: '2f_o' → '$2f_o$', 'f_n3' → '$f_{n3}$', 'bpfi' → 'BPFI'."""
     prefix, _, base = name.rpartition(".")
@@ -72,15 +60,22 @@ def pretty(name: str) -> str:
     return prefix + "$" + re.sub(r"f_(n\d+)", r"f_{\1}", base) + "$"
 
 
-def plot_trace(ax, t, x, name: str, unit: str) -> None:
-    """x(t) minus its mean, the mean given above the axes."""
+def trace_scale(x, unit: str) -> tuple[float, str]:
+    """The SI prefix of a trace's variation about its mean (:func:`si_scale`): the one unit
+    of its trace, its spectrum and its peak table."""
+    x = np.asarray(x, dtype=float)
+    return si_scale(x - x.mean(), unit)
+
+
+def plot_trace(ax, t, x, name: str, unit: str, scale: tuple[float, str] | None = None) -> None:
+    """x(t) minus its mean in ``scale`` (factor, prefixed unit; default
+    :func:`trace_scale`), the mean given above the axes in the same unit."""
     t = np.asarray(t, dtype=float)
     x = np.asarray(x, dtype=float)
     mean = float(x.mean())
-    k, u = si_scale(x - mean, unit)
-    km, um = si_scale([mean], unit)
+    k, u = trace_scale(x, unit) if scale is None else scale
     ax.plot(t, (x - mean) * k, lw=0.6, color="0.15")
-    ax.set_title(f"{name}: mean {mean * km:.4g} {um}".rstrip(), loc="left", fontsize=8)
+    ax.set_title(f"{name}: mean {mean * k:.4g} {u}".rstrip(), loc="left", fontsize=8)
     ax.set_xlabel("time (s)")
     ax.set_ylabel(f"{name} − mean" + (f" ({u})" if u else ""))
     ax.set_xlim(t[0], t[-1])
@@ -100,12 +95,55 @@ def _spread(xs: Sequence[float], gap: float) -> np.ndarray:
     return pos
 
 
+#: font size (pt) of the names of lines above an axes
+LINE_NAME_SIZE = 7.0
+
+
+def name_lines(ax, names: Sequence[tuple[float, str, str, bool, int]]) -> float:
+    """Write line names above ``ax``, rotated, each joined to its line at the top of the axes
+    by a leader, none overlapping: ``names`` are (x in data units, text, colour, bold,
+    priority); when they do not all fit side by side across the axes the names of the lowest
+    priority (largest number) are left out. Returns the height (pt) the names take, for the
+    title's pad."""
+    x0, x1 = ax.get_xlim()
+    inside = sorted((n for n in names if x0 <= n[0] <= x1), key=lambda n: n[0])
+    width_pt = ax.figure.get_figwidth() * 72.0 * ax.get_position().width
+    gap = 1.3 * LINE_NAME_SIZE / max(width_pt, 1.0)
+    room = max(int(1.0 / gap), 1)
+    if len(inside) > room:
+        kept = sorted(inside, key=lambda n: (n[4], n[0]))[:room]
+        inside = sorted(kept, key=lambda n: n[0])
+    trans = blended_transform_factory(ax.transData, ax.transAxes)
+    fractions = [(x - x0) / (x1 - x0) for x, *_ in inside]
+    for (x, text, colour, bold, _), x_text in zip(inside, _spread(fractions, gap)):
+        ax.annotate(text, xy=(x, 1.0), xycoords=trans, xytext=(x_text, 1.05),
+                    textcoords="axes fraction", rotation=90, ha="center", va="bottom",
+                    fontsize=LINE_NAME_SIZE, color=colour,
+                    fontweight="bold" if bold else "normal", annotation_clip=False,
+                    arrowprops=dict(arrowstyle="-", color=colour, lw=0.5, shrinkA=0,
+                                    shrinkB=0))
+    longest = max((len(re.sub(r"[$\\{}_^]", "", n[1])) for n in inside), default=0)
+    return 0.62 * LINE_NAME_SIZE * longest + 14.0
+
+
+def _rank(name: str) -> int:
+    """Which line names give way first when not all fit: harmonics and sidebands before the
+    fundamentals (1: f_s, f_c, f_o, BPFI, BSF, natural frequencies; then by harmonic order)."""
+    base = name.rsplit(".", 1)[-1]
+    order = re.match(r"\d+", base)
+    if line_family(name) == "sideband":
+        return 20
+    return 1 if order is None else int(order.group())
+
+
 def plot_spectrum(ax, frequencies_hz, amplitudes, name: str, unit: str, *,
                   lines: Mapping[str, float] | None = None, peaks: Sequence[Peak] = (),
                   log_amplitude: bool = False, db: bool = False, f_max: float | None = None,
-                  table: int = 10, table_ax=None) -> None:
+                  table: int = 10, table_ax=None, scale: tuple[float, str] | None = None
+                  ) -> None:
     """Amplitude spectrum up to ``f_max``, on a linear, ``log_amplitude`` or ``db`` axis (dB
-    re the largest amplitude shown, DB_RANGE of it). The ``lines`` in range are dotted
+    re the largest amplitude shown, DB_RANGE of it), in ``scale`` (factor, prefixed unit, as
+    the trace's; default the prefix of the amplitudes shown). The ``lines`` in range are dotted
     verticals, named above the axes (colour by :func:`line_family`; bold when a peak carries
     the name); the ``table`` largest ``peaks`` are numbered markers, listed in ``table_ax`` (an
     Axes of their own, e.g. beside the spectrum; default: inside ``ax``)."""
@@ -113,7 +151,7 @@ def plot_spectrum(ax, frequencies_hz, amplitudes, name: str, unit: str, *,
     a = np.asarray(amplitudes, dtype=float)
     f_max = float(f[-1]) if f_max is None else min(float(f_max), float(f[-1]))
     band = f <= f_max
-    k, u = si_scale(a[band][1:] if band.sum() > 1 else a, unit)
+    k, u = si_scale(a[band][1:] if band.sum() > 1 else a, unit) if scale is None else scale
     top = float(a[band].max() * k) or 1.0
     if db:
         ref = top / k
@@ -139,23 +177,18 @@ def plot_spectrum(ax, frequencies_hz, amplitudes, name: str, unit: str, *,
     ax.grid(True, lw=0.3, alpha=0.5)
 
     shown = {n: v for n, v in (lines or {}).items() if v <= f_max}
-    labelled = {p.label for p in peaks if p.label}
-    trans = blended_transform_factory(ax.transData, ax.transAxes)
-    width_px = ax.figure.get_figwidth() * ax.figure.dpi * ax.get_position().width
-    gap = 12.0 / max(width_px, 1.0)  # px between line names
-    for (n, v), x_text in zip(shown.items(), _spread([v / f_max for v in shown.values()], gap)):
+    listed = sorted((p for p in peaks if p.frequency_hz <= f_max),
+                    key=lambda p: -p.amplitude)[:table]
+    labelled = {p.label for p in listed if p.label}
+    names = []
+    for n, v in shown.items():
         colour = FAMILY_COLOURS[line_family(n)]
         strong = n in labelled
         ax.axvline(v, color=colour, lw=1.0 if strong else 0.6, ls=":",
                    alpha=0.95 if strong else 0.55)
-        ax.annotate(pretty(n), xy=(v, 1.0), xycoords=trans, xytext=(x_text, 1.06),
-                    textcoords="axes fraction", rotation=90, ha="center", va="bottom",
-                    fontsize=7.5, color=colour, fontweight="bold" if strong else "normal",
-                    arrowprops=dict(arrowstyle="-", color=colour, lw=0.5, shrinkA=0,
-                                    shrinkB=0))
+        names.append((v, pretty(n), colour, strong, 0 if strong else _rank(n)))
+    name_lines(ax, names)
 
-    listed = sorted((p for p in peaks if p.frequency_hz <= f_max),
-                    key=lambda p: -p.amplitude)[:table]
     for i, p in enumerate(listed, 1):
         ax.plot(p.frequency_hz, scaled(p.amplitude), "v", ms=4.5, color="tab:orange", mec="0.2",
                 mew=0.4)
@@ -233,16 +266,18 @@ def analysis_figure(t, x, frequencies_hz, amplitudes, *, name: str, unit: str, t
                     orbit: tuple[np.ndarray, np.ndarray] | None = None,
                     spectrogram: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None
                     ) -> Figure:
-    """Time trace over the spectrum; ``orbit`` (x, y in m) adds an orbit panel on the right,
-    ``spectrogram`` (frequencies, times, amplitudes from spectra.spectrogram) a bottom panel."""
+    """Time trace over the spectrum, both in the trace's unit (:func:`trace_scale`); ``orbit``
+    (x, y in m) adds an orbit panel on the right, ``spectrogram`` (frequencies, times,
+    amplitudes from spectra.spectrogram) a bottom panel."""
     heights = [1.0, 1.6] + ([1.3] if spectrogram is not None else [])
     fig = plt.figure(figsize=(13.0, 2.6 * sum(heights)), layout="constrained")
     grid = fig.add_gridspec(len(heights), 2, height_ratios=heights, width_ratios=[3.0, 1.1])
-    plot_trace(fig.add_subplot(grid[0, 0]), t, x, name, unit)
+    scale = trace_scale(x, unit)
+    plot_trace(fig.add_subplot(grid[0, 0]), t, x, name, unit, scale)
     spec_ax = fig.add_subplot(grid[1, 0] if orbit is not None else grid[1, :])
     plot_spectrum(spec_ax, frequencies_hz, amplitudes, name, unit, lines=lines, peaks=peaks,
                   log_amplitude=log_amplitude, db=db, f_max=f_max,
-                  table_ax=fig.add_subplot(grid[0, 1]))
+                  table_ax=fig.add_subplot(grid[0, 1]), scale=scale)
     if orbit is not None:
         plot_orbit(fig.add_subplot(grid[1, 1]), *orbit)
     if spectrogram is not None:
@@ -312,13 +347,13 @@ def envelope_range(freqs: "FaultFrequencies", harmonics: int = 3) -> float:
 
 def plot_envelope(ax, f, S, freqs: "FaultFrequencies", *, name: str, unit: str = "",
                   levels=None, db: bool = True, f_max: float | None = None,
-                  harmonics: int = 3, tolerance: float = 0.02) -> None:
+                  harmonics: int = 3, tolerance: float = 0.02) -> float:
     """Squared envelope spectrum ``S`` (power, unit⁴) over ``f`` (Hz) up to ``f_max`` (default
     :func:`envelope_range`), in dB re its median (the floor fault levels are measured from) or
     linear; the fault bands of ``freqs`` (:func:`monitoring.fault_bands`) shaded ±
-    ``tolerance``: carriers (BPFO, BPFI, 2×BSF, FTF and harmonics) dashed and named, sidebands
-    (BPFI ± f_s, 2×BSF ± f_c) dotted. ``levels`` (:func:`monitoring.fault_levels`) go into the
-    legend."""
+    ``tolerance``: carriers (BPFO, BPFI, 2×BSF, FTF and harmonics) dashed and named above the
+    axes (:func:`name_lines`), sidebands (BPFI ± f_s, 2×BSF ± f_c) dotted. ``levels``
+    (:func:`monitoring.fault_levels`) go into the legend. Returns the names' height (pt)."""
     from .monitoring import FAULTS, fault_bands
 
     f = np.asarray(f, dtype=float)
@@ -340,8 +375,7 @@ def plot_envelope(ax, f, S, freqs: "FaultFrequencies", *, name: str, unit: str =
     ax.set_xlim(0.0, f_max)
     ax.set_xlabel("envelope frequency (Hz)")
     ax.grid(True, lw=0.3, alpha=0.5)
-    trans = blended_transform_factory(ax.transData, ax.transAxes)
-    handles = []
+    handles, names = [], []
     for key, families in fault_bands(freqs, harmonics).items():
         colour = FAULT_COLOURS[key]
         part, line = FAULTS[key]
@@ -356,20 +390,21 @@ def plot_envelope(ax, f, S, freqs: "FaultFrequencies", *, name: str, unit: str =
                 if j == 0:
                     text = line if k == 1 else (f"{2 * k}×BSF" if key == "bsf"
                                                 else f"{k}×{line}")
-                    ax.text(centre, 0.99, text, transform=trans, rotation=90, ha="right",
-                            va="top", fontsize=6.5, color=colour)
+                    names.append((centre, text, colour, False, k))
         level = "" if levels is None or key not in levels else f" {levels[key].level_db:+.0f} dB"
         handles.append(plt.Line2D([], [], color=colour, ls="--", lw=1.0,
                                   label=f"{part} ({line}){level}"))
     ax.legend(handles=handles, loc="upper right", fontsize=6.5, framealpha=0.85)
+    return name_lines(ax, names)
 
 
 def plot_kurtogram(ax, kurtogram: "Kurtogram", fs: float) -> None:
     """The Fast Kurtogram: spectral kurtosis over frequency (0 … fs/2) and level, its best
-    band outlined."""
+    band outlined, the colour scale in a bar beside it."""
     table = kurtogram.kurtosis
-    ax.imshow(table, aspect="auto", origin="upper", cmap="viridis", interpolation="nearest",
-              extent=(0.0, fs / 2.0, table.shape[0] - 0.5, -0.5))
+    image = ax.imshow(table, aspect="auto", origin="upper", cmap="viridis",
+                      interpolation="nearest", extent=(0.0, fs / 2.0, table.shape[0] - 0.5, -0.5))
+    ax.figure.colorbar(image, ax=ax, pad=0.01, label="spectral kurtosis")
     rows = list(kurtogram.levels)
     r = rows.index(kurtogram.level)
     lo, hi = kurtogram.band_hz
@@ -394,10 +429,11 @@ def _sensor_title(report: "EnvelopeReport", sensor: "SensorEnvelope", when: str 
 def _plot_sensor(ax, report: "EnvelopeReport", sensor: "SensorEnvelope", db: bool,
                  f_max: float | None, when: str = "") -> None:
     a = sensor.analysis
-    plot_envelope(ax, a.spectrum.f, a.spectrum.S, report.frequencies[sensor.bearing],
-                  name=sensor.column, unit=report.unit, levels=a.levels, db=db, f_max=f_max,
-                  harmonics=report.settings.harmonics, tolerance=report.settings.tolerance)
-    ax.set_title(_sensor_title(report, sensor, when), loc="left", fontsize=8)
+    names = plot_envelope(ax, a.spectrum.f, a.spectrum.S, report.frequencies[sensor.bearing],
+                          name=sensor.column, unit=report.unit, levels=a.levels, db=db,
+                          f_max=f_max, harmonics=report.settings.harmonics,
+                          tolerance=report.settings.tolerance)
+    ax.set_title(_sensor_title(report, sensor, when), loc="left", fontsize=8, pad=names)
 
 
 def _report_title(report: "EnvelopeReport") -> str:

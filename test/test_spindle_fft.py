@@ -63,9 +63,10 @@ def _matrix(m: np.ndarray) -> dict:
 
 
 def write_log(path, cfg=None, namespace="", config=True, pose=True, stiffness=True,
-              gap=False, chunk_size=1024 * 1024, stiffness_samples=False):
-    """A log of the twin: mass_center/pose with y = A_S sin 2πf_s t + A_O sin 2πf_o t and
-    x = A_S cos 2πf_s t, stiffness with K_35 = K0 + DK sin 2πf_o t, spindle_config."""
+              gap=False, chunk_size=1024 * 1024, stiffness_samples=False, tones=()):
+    """A log of the twin: mass_center/pose with y = A_S sin 2πf_s t + A_O sin 2πf_o t (+ a
+    sine of each (frequency, amplitude) of ``tones``) and x = A_S cos 2πf_s t, stiffness with
+    K_35 = K0 + DK sin 2πf_o t, spindle_config."""
     cfg = cfg or load_config(overrides=[f"simulation.sample_rate:={RATE}"])
     fr = bearing_lines(cfg.bearings[0], cfg.speed_rpm)  # closed form, not the model's
     f_s, f_o = fr["f_s"], fr["f_o"]
@@ -74,6 +75,8 @@ def write_log(path, cfg=None, namespace="", config=True, pose=True, stiffness=Tr
     if gap:
         t[n // 2:] += 0.05
     y = A_S * np.sin(2 * math.pi * f_s * t) + A_O * np.sin(2 * math.pi * f_o * t) - 2.3e-7
+    for f, a in tones:
+        y += a * np.sin(2 * math.pi * f * t)
     x = A_S * np.cos(2 * math.pi * f_s * t)
     rows = np.column_stack([t, x, y, np.zeros(n), np.zeros(n), np.zeros(n)])
     with open(path, "wb") as f:
@@ -235,6 +238,34 @@ def _png_ok(path):
     # non-trivial: many distinct colours, not a blank canvas
     assert len(np.unique(img[..., :3].reshape(-1, 3), axis=0)) > 50
     return img
+
+
+def test_every_harmonic_present_is_named(tmp_path, capsys):
+    """A tone at 7 f_o (closed form), beyond the listed harmonics, is named 7f_o."""
+    cfg = load_config(overrides=[f"simulation.sample_rate:={RATE}"])
+    f_o = bearing_lines(cfg.bearings[0], cfg.speed_rpm)["f_o"]
+    path = tmp_path / "seventh.mcap"
+    write_log(path, cfg, tones=[(7 * f_o, A_O)])
+    res = run_json(capsys, str(path))
+    seventh = [p for p in res["peaks"] if abs(p["frequency_hz"] - 7 * f_o) < 0.5]
+    assert [p["label"] for p in seventh] == ["7f_o"]
+    assert res["characteristic_frequencies_hz"]["7f_o"] == pytest.approx(7 * f_o, rel=1e-4)
+
+
+def test_a_line_smeared_by_cage_slip_is_one_named_peak(tmp_path, capsys):
+    """With 1 % cage slip the bearing lines spread by about ±2 % (the cage speed's ±2σ): tones
+    within 1 % of 7 f_o are one peak, named 7f_o, and the next peaks are other lines."""
+    cfg = load_config(overrides=[f"simulation.sample_rate:={RATE}",
+                                 "bearings.left.faults.cage_slip:=0.01",
+                                 "bearings.right.faults.cage_slip:=0.01"])
+    f_o = bearing_lines(cfg.bearings[0], cfg.speed_rpm)["f_o"]
+    path = tmp_path / "smeared.mcap"
+    spread = (-0.008, -0.005, -0.002, 0.0, 0.003, 0.006, 0.009)
+    write_log(path, cfg, tones=[(7 * f_o * (1 + d), A_O) for d in spread])
+    res = run_json(capsys, str(path))
+    near = [p for p in res["peaks"] if abs(p["frequency_hz"] / (7 * f_o) - 1) < 0.011]
+    assert len(near) == 1 and near[0]["label"] == "7f_o"
+    assert [p["label"] for p in res["peaks"][:3]] == ["f_s", "7f_o", "f_o"]
 
 
 def test_plots(log, tmp_path, capsys):

@@ -25,7 +25,7 @@ from scipy import signal
 from ..signals import as_signal, check_rate
 
 __all__ = ["Peak", "amplitude_spectrum", "characteristic_lines", "decibels", "find_peaks",
-           "label_peaks", "spectrogram", "uniform_sample_rate"]
+           "label_peaks", "line_family", "spectrogram", "uniform_sample_rate"]
 
 
 def _check_signal(x: ArrayLike, sample_rate: float, minimum: int = 2) -> np.ndarray:
@@ -200,6 +200,19 @@ def characteristic_lines(f_s: float, f_c: float | None = None, f_o: float | None
     keep = {k: float(v) for k, v in lines.items()
             if v > 0.0 and (f_max is None or v <= f_max)}
     return dict(sorted(keep.items(), key=lambda kv: kv[1]))
+
+
+def line_family(name: str) -> str:
+    """The family of a line named by :func:`characteristic_lines` or ``studies.spindle_lines``:
+    'shaft' (n·f_s), 'sideband' (f_o ± n·f_s), 'natural' (f_n*) or 'bearing'."""
+    base = name.rsplit(".", 1)[-1]
+    if base.startswith("f_n"):
+        return "natural"
+    if "f_o" in base and "f_s" in base:
+        return "sideband"
+    if base.endswith("f_s"):
+        return "shaft"
+    return "bearing"
 
 
 def label_peaks(peaks: Sequence[Peak], lines: Mapping[str, float], tolerance_hz: float
