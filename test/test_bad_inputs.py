@@ -220,6 +220,7 @@ ROWS = [
     ("mcap_recorder", ["--ros-args", "--params-file", "recorder_latin1.yaml"],
      "recorder_latin1.yaml"),
     ("mcap_recorder", ["--ros-args", "-p", "output:=x.mcap", "-p", "nonsense:=1"], "nonsense"),
+    ("mcap_recorder", ["--ros-args", "-p", "output:=x.mcap", "-p", "preset:=tiny"], "preset"),
     ("mcap_player", ["--ros-args", "-p", "input:=good.mcap", "-p", "rate:=inf"], "rate"),
     ("mcap_player", ["--ros-args", "-p", "input:=good.mcap", "-p", "nonsense:=1"], "nonsense"),
     ("mcap_player", ["--ros-args", "--params-file", "player_broken.yaml"], "player_broken.yaml"),

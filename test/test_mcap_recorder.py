@@ -206,6 +206,28 @@ def test_records_default_topics_in_rosbag2_layout(probe, nodes, tmp_path, sig):
         assert bag.message_count == n * len(streams) + 1
 
 
+def test_compact_preset_leaves_out_the_high_rate_series(probe, nodes, tmp_path):
+    """preset:=compact records the mass-centre motion and the accelerometers, not the bearing
+    loads, the accelerations, the K^cg series or D^cg (an independent reader's view)."""
+    ns = "/twin"
+    kept, dropped = ("mass_center/pose", "accelerometers"), (
+        "bearing_loads", "mass_center/acceleration", "stiffness/samples", "damping")
+    pubs = [probe.publisher(Float64MultiArray, f"{ns}/{t}", RELIABLE) for t in kept + dropped]
+    out = tmp_path / "run.mcap"
+    proc = nodes.start("mcap_recorder", "-r", f"__ns:={ns}", "-p", f"output:={out}",
+                       "-p", "preset:=compact", log=tmp_path / "log.txt")
+    wait_until(lambda: all(p.get_subscription_count() >= 1 for p in pubs[:len(kept)]),
+               "the recorder's subscriptions")
+    for i in range(5):
+        for pub in pubs:
+            pub.publish(float_array(i))
+    for pub in pubs[:len(kept)]:
+        assert pub.wait_for_all_acked(Duration(seconds=WAIT_S))
+    assert stop_node(proc, signal.SIGINT) == 0
+    assert all(p.get_subscription_count() == 0 for p in pubs[len(kept):])
+    assert sorted(decode_all(out)) == sorted(f"{ns}/{t}" for t in kept)
+
+
 def test_sigkill_leaves_every_message_older_than_flush_interval(probe, nodes, tmp_path):
     topic, flush = "/stream", 0.3
     pub = probe.publisher(Float64MultiArray, topic)

@@ -75,3 +75,29 @@ def test_a_split_series_reads_as_one_recording_from_its_bag_directory(tmp_path):
     assert recording_files(rec.paths[0]) == [rec.paths[0]]  # a file is read alone
     read = [data for _t, _topic, data in RecordingReader(tmp_path / "bag").messages()]
     assert read == messages
+
+
+def test_chunk_indexes_spill_to_disk_and_read_back(tmp_path):
+    """With the pinned mcap, a recording's memory does not grow with its chunks (their indexes go
+    to a temporary file), and an independent reader finds every chunk in the summary."""
+    import tracemalloc
+
+    from mcap.reader import make_reader
+
+    rec = Recording(tmp_path / "run.mcap", compression="none", chunk_size=1)
+    rec.add_topic(TOPIC, TYPE, OFFERED, "")
+    assert rec._file.spills_chunk_indexes
+    data = payloads(1, rows=2)[0]
+    tracemalloc.start()
+    for i in range(500):  # a chunk per message
+        rec.write(TOPIC, i + 1, i + 1, data)
+    before = tracemalloc.take_snapshot()
+    for i in range(500, 3000):
+        rec.write(TOPIC, i + 1, i + 1, data)
+    grown = sum(s.size_diff for s in tracemalloc.take_snapshot().compare_to(before, "filename"))
+    tracemalloc.stop()
+    rec.close()
+    assert grown < 50_000, grown  # in memory, 2500 chunk indexes take about 1 MB
+    with open(rec.paths[0], "rb") as f:
+        summary = make_reader(f).get_summary()
+    assert summary is not None and len(summary.chunk_indexes) == 3000

@@ -8,6 +8,13 @@ first ``/clock`` are held and stamped with its time; beyond that, or at the end,
 stamped 0), publish_time = the DDS source timestamp.
 
     mcap_recorder --ros-args -p output:=run.mcap -p topics:="['*']" -p max_duration:=60.0
+    mcap_recorder --ros-args -p preset:=compact     # what the spectra and the monitor use
+
+``preset`` chooses the topics while ``topics`` is left at its default: ``full`` (every topic of
+the twin and the condition monitor) or ``compact`` (the same without the high-rate series
+``bearing_loads``, ``mass_center/acceleration`` and ``stiffness/samples``, and without
+``damping``: about a third of the bytes; ``spindle_fft`` and the monitor's analysis still find
+the mass-centre motion, the accelerometers and K^cg at ``publish_rate``).
 
 Services ``~/pause``, ``~/resume``, ``~/split`` (std_srvs/Trigger). SIGINT/SIGTERM: the messages
 received until then are written (what keeps arriving is not waited for), the file is closed, a
@@ -22,7 +29,14 @@ from functools import partial
 from rclpy.clock import Clock, ClockType
 from std_srvs.srv import Trigger
 
-from ..interface import MONITOR_TOPICS, TWIN_TOPICS
+from ..interface import (
+    ACCELERATION,
+    BEARING_LOADS,
+    DAMPING,
+    MONITOR_TOPICS,
+    STIFFNESS_SAMPLES,
+    TWIN_TOPICS,
+)
 from ..recording.writer import COMPRESSIONS, Recording, default_output
 from ..schema import ParamSpec
 from .qos import message_type, offered_qos, subscription_qos, type_hash
@@ -32,6 +46,12 @@ NODE_NAME = "mcap_recorder"
 #: the twin's topics (relative: resolved in the recorder's namespace), its inputs and globals,
 #: and the condition monitor's
 DEFAULT_TOPICS = TWIN_TOPICS + MONITOR_TOPICS
+#: the topics of each ``preset`` (used while ``topics`` is at its default, the full list)
+PRESETS = {
+    "full": DEFAULT_TOPICS,
+    "compact": tuple(t for t in DEFAULT_TOPICS
+                     if t not in (BEARING_LOADS, ACCELERATION, STIFFNESS_SAMPLES, DAMPING)),
+}
 ALL_TOPICS = "*"
 #: subscription history (messages queued per topic while the recorder is busy)
 QUEUE_DEPTH = 1000
@@ -48,8 +68,12 @@ PARAMETERS = (
               "...) or bag directory (<dir>/<dir>_0.mcap, ... + metadata.yaml); '' = "
               "./spindle_<UTC time>.mcap"),
     ParamSpec("topics", list, list(DEFAULT_TOPICS), "", "topics to record, relative names in "
-              "the node's namespace; ['*'] = every topic discovered", forbid="",
-              noun="topic names"),
+              "the node's namespace; ['*'] = every topic discovered; left at this default, "
+              "those of the preset", forbid="", noun="topic names"),
+    ParamSpec("preset", str, "full", "", "the topics recorded while topics is at its default: "
+              "full = the "
+              "twin's and the monitor's, compact = without the high-rate bearing-load, "
+              "acceleration and K^cg series and D^cg", choices=tuple(PRESETS)),
     ParamSpec("compression", str, "zstd", "", "chunk compression", choices=tuple(COMPRESSIONS)),
     ParamSpec("chunk_size", int, 1 << 20, "bytes", "chunk size before compression", 1, 1 << 30),
     ParamSpec("flush_interval", float, 1.0, "s", "the chunk in progress is written out this "
@@ -71,6 +95,8 @@ class McapRecorder(StoppableNode):
         super().__init__(NODE_NAME, **node_options)
         p = self.declare_schema(PARAMETERS, shared_parameters)
         topics = list(p["topics"])
+        if tuple(topics) == DEFAULT_TOPICS:
+            topics = list(PRESETS[p["preset"]])
         self._all = topics == [ALL_TOPICS]
         try:
             self._wanted = set() if self._all else {self.resolve_topic_name(t) for t in topics}

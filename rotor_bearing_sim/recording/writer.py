@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import os
 import tempfile
+import warnings
 from dataclasses import dataclass
 from datetime import datetime, timezone
 from pathlib import Path
@@ -64,6 +65,19 @@ class _SpilledChunkIndexes:
         self._file.close()
 
 
+def _spill_chunk_indexes(writer: Writer, spill: _SpilledChunkIndexes) -> bool:
+    """Make ``writer`` keep its chunk indexes in ``spill``. mcap's Writer has no public option for
+    it, so this replaces the private list of mcap 1.6 (the range setup.py allows is checked by
+    ``test_recording_writer``); elsewhere the indexes stay in memory, with a warning."""
+    name = "_Writer__chunk_indices"
+    if isinstance(getattr(writer, name, None), list) and not getattr(writer, name):
+        setattr(writer, name, spill)
+        return True
+    warnings.warn("this mcap version keeps chunk indexes in memory: a long recording's memory "
+                  "grows by about 0.5 kB per chunk", RuntimeWarning, stacklevel=3)
+    return False
+
+
 class _RawRecords:
     """Serialized records, written as they are."""
 
@@ -87,9 +101,8 @@ class Ros2McapFile:
                               compression=COMPRESSIONS[compression])
         self._writer.start(profile=fmt.PROFILE, library="rotor_bearing_sim mcap_recorder")
         self._spill = _SpilledChunkIndexes()
-        if isinstance(getattr(self._writer, "_Writer__chunk_indices", None), list):
-            # mcap 1.x internals: the private list is not part of the Writer's typed interface
-            self._writer._Writer__chunk_indices = self._spill  # type: ignore[attr-defined]
+        #: whether the chunk indexes go to a temporary file (memory bounded whatever the length)
+        self.spills_chunk_indexes = _spill_chunk_indexes(self._writer, self._spill)
         self._schemas: dict[str, int] = {}
         self._sequence: dict[int, int] = {}
         self._written = self._stream.tell()
