@@ -1,0 +1,75 @@
+"""Parameters files and texts: reading a ROS 2 params file with ``NAME:=VALUE`` overrides into a
+:class:`~.spindle.SpindleConfig`, and the YAML text the twin publishes on ``spindle_config``
+(with the bearings' characteristic frequencies) and its inverse."""
+from __future__ import annotations
+
+import os
+from typing import Any, Iterable, Mapping
+
+import yaml
+
+from .. import schema
+from ..schema import ConfigError, load_yaml, parse_override, unflatten
+from .parameters import FREQUENCIES_PREFIX, FREQUENCY_KEYS, parse_parameters, to_parameters
+from .spindle import SpindleConfig
+
+NODE_NAME = "spindle_sim"
+
+
+def read_params_file(path: str | os.PathLike, node_name: str = NODE_NAME) -> dict[str, Any]:
+    """The flat parameters of ``node_name`` (default the twin) in a ROS 2 params file."""
+    return schema.read_params_file(path, node_name)
+
+
+def params_from_document(doc: Any, where: str, node_name: str = NODE_NAME) -> dict[str, Any]:
+    return schema.params_from_document(doc, where, node_name)
+
+
+def load_config(path: str | os.PathLike | None = None,
+                overrides: Iterable[str] = ()) -> SpindleConfig:
+    """Read a params file (None: the embedded default) and apply ``NAME:=VALUE`` overrides."""
+    flat = read_params_file(path) if path is not None else {}
+    for text in overrides:
+        name, value = parse_override(text)
+        flat[name] = value
+    return parse_parameters(flat)
+
+
+def to_yaml(cfg: SpindleConfig, node_name: str = NODE_NAME,
+            frequencies: Mapping[str, Mapping[str, float]] | None = None) -> str:
+    """``cfg`` as a ROS 2 parameters file (what the node publishes on ``spindle_config``), with
+    the bearings' characteristic ``frequencies`` ({bearing: {key: value}}, keys
+    :data:`FREQUENCY_KEYS`) under ``characteristic_frequencies`` if given: derived values for
+    subscribers, ignored when the file is read back."""
+    flat = to_parameters(cfg)
+    for bearing, values in (frequencies or {}).items():
+        flat.update({f"{FREQUENCIES_PREFIX}.{bearing}.{k}": float(values[k])
+                     for k in FREQUENCY_KEYS})
+    return schema.dump_yaml({node_name: {"ros__parameters": unflatten(flat)}})
+
+
+def frequencies_from_yaml(text: str, node_name: str = NODE_NAME) -> dict[str, dict[str, float]]:
+    """The ``characteristic_frequencies`` of a :func:`to_yaml` text ({bearing: {key: value}},
+    keys :data:`FREQUENCY_KEYS`; {} if it has none). ConfigError if the text is not one."""
+    try:
+        doc = load_yaml(text)
+    except yaml.YAMLError as e:
+        raise ConfigError(f"configuration text is not valid YAML: {e}") from None
+    flat = params_from_document(doc, "configuration text", node_name)
+    out: dict[str, dict[str, float]] = {}
+    for name, value in flat.items():
+        if name.startswith(FREQUENCIES_PREFIX + "."):
+            bearing, _, key = name[len(FREQUENCIES_PREFIX) + 1:].rpartition(".")
+            if key in FREQUENCY_KEYS:
+                out.setdefault(bearing, {})[key] = float(value)
+    return out
+
+
+def config_from_yaml(text: str, node_name: str = NODE_NAME) -> SpindleConfig:
+    """Inverse of :func:`to_yaml` (e.g. a recorded ``spindle_config`` message)."""
+    try:
+        doc = load_yaml(text)
+    except yaml.YAMLError as e:
+        raise ConfigError(f"configuration text is not valid YAML: {e}") from None
+    return parse_parameters(params_from_document(doc, "configuration text", node_name))
+
