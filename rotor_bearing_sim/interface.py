@@ -14,6 +14,7 @@ decoder's).
 from __future__ import annotations
 
 import array
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -42,6 +43,23 @@ TWIN_TOPICS = (POSE, ACCELERATION, POSE_STAMPED, BEARING_LOADS, STIFFNESS, STIFF
                DAMPING, ACCELEROMETERS, CUTTING_FORCE, CONFIG, DIAGNOSTICS, CLOCK)
 #: the suffix of a matrix topic's series in the sample layout (``stiffness/samples``)
 SAMPLES_SUFFIX = "samples"
+
+# --- QoS (the rclpy profiles: nodes.qos.profile) ---------------------------------------------
+@dataclass(frozen=True)
+class TopicQos:
+    """A topic's QoS: keep-last history of ``depth`` messages, reliable, and ``latched``
+    (transient-local: a late subscriber gets the last ``depth``) or volatile."""
+
+    depth: int
+    latched: bool = False
+
+
+#: the sample arrays and matrices, and the monitor's subscription to them: 100 messages kept for
+#: a slow reliable reader (10 s at the default 10 Hz)
+ARRAYS_QOS = TopicQos(depth=100)
+#: ``spindle_config``: the last configuration for every subscriber, whenever it joins (the other
+#: topics take rclpy's default: reliable, volatile, 10 messages)
+LATCHED_QOS = TopicQos(depth=1, latched=True)
 
 # --- message types ---------------------------------------------------------------------------
 ARRAY_TYPE = "std_msgs/msg/Float64MultiArray"

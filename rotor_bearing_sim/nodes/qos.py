@@ -1,6 +1,7 @@
-"""rclpy glue of recording and replay: message classes by type name, QoS between rclpy and the
-recorded form (adapted as rosbag2 does), type hashes from discovery; and the Fast DDS writer
-heartbeat the nodes use (:func:`use_fast_heartbeats`)."""
+"""rclpy glue of the QoS: the rclpy profiles of the twin's topics (their QoS is written in
+:mod:`rotor_bearing_sim.interface`); for recording and replay message classes by type name, QoS
+between rclpy and the recorded form (adapted as rosbag2 does), type hashes from discovery; and
+the Fast DDS writer heartbeat the nodes use (:func:`use_fast_heartbeats`)."""
 from __future__ import annotations
 
 import importlib
@@ -17,8 +18,21 @@ from rclpy.qos import (
     ReliabilityPolicy,
 )
 
+from .. import interface
 from ..recording import ros2_mcap as fmt
 from ..recording.ros2_mcap import Qos
+
+
+def profile(q: interface.TopicQos) -> QoSProfile:
+    """The rclpy profile of one of the twin's QoS (reliable, keep-last)."""
+    return QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=q.depth,
+                      reliability=ReliabilityPolicy.RELIABLE,
+                      durability=(DurabilityPolicy.TRANSIENT_LOCAL if q.latched
+                                  else DurabilityPolicy.VOLATILE))
+
+
+ARRAYS = profile(interface.ARRAYS_QOS)
+LATCHED = profile(interface.LATCHED_QOS)
 
 
 def message_type(type_name: str) -> type:

@@ -38,7 +38,6 @@ import numpy as np
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from rcl_interfaces.msg import SetParametersResult
 from rclpy.clock import Clock, ClockType
-from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from std_msgs.msg import Float64MultiArray, String
 
 from .. import interface
@@ -47,6 +46,7 @@ from ..monitoring.monitor import INDICATOR_COLUMNS, STALE, Monitor, Update, indi
 from ..monitoring.monitor_config import BEARING_SPECS, PARAMETERS, bearing_specs, parse
 from ..schema import check, coerce
 from . import parameters
+from .qos import ARRAYS, LATCHED
 from .runtime import StoppableNode, run, usage
 
 NODE_NAME = "spindle_monitor"
@@ -55,11 +55,6 @@ LEVELS = {OK: DiagnosticStatus.OK, WARN: DiagnosticStatus.WARN,
           ERROR: DiagnosticStatus.ERROR, STALE: DiagnosticStatus.STALE}
 #: the same input problem is logged at most this often, s
 WARN_EVERY_S = 10.0
-#: subscription history of the sample topic (the twin keeps 100 messages for a reliable reader)
-DEPTH = 100
-LATCHED = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
-                     durability=DurabilityPolicy.TRANSIENT_LOCAL)
-SAMPLES = QoSProfile(depth=DEPTH, reliability=ReliabilityPolicy.RELIABLE)
 
 
 class SpindleMonitorNode(StoppableNode):
@@ -79,7 +74,7 @@ class SpindleMonitorNode(StoppableNode):
         self._logged: dict[str, float] = {}  # problem key → when it was last logged
         self._levels: dict[str, str] = {}  # bearing → the level last published
         self.create_subscription(Float64MultiArray, self.config.topic, self._on_samples,
-                                 SAMPLES)
+                                 ARRAYS)
         if not self.config.bearings:
             self.create_subscription(String, self.config.config_topic, self._on_config,
                                      LATCHED)

@@ -60,7 +60,6 @@ from rcl_interfaces.msg import SetParametersResult
 from rclpy.clock import Clock, ClockType
 from rclpy.event_handler import PublisherEventCallbacks
 from rclpy.experimental import EventsExecutor
-from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from rosgraph_msgs.msg import Clock as ClockMsg
 from std_msgs.msg import Float64MultiArray, String
 from std_srvs.srv import SetBool, Trigger
@@ -97,6 +96,7 @@ from ..model import EquilibriumError
 from ..model.dynamics import DivergenceError, Simulator
 from ..schema import ConfigError, coerce
 from . import parameters
+from .qos import ARRAYS, LATCHED
 from .runtime import StoppableNode, run, usage, wait_for_acks
 
 #: samples per Simulator.run call (≈ 7 ms at the default); the deadline is checked between calls
@@ -106,13 +106,7 @@ MAX_FACTOR = 1000.0
 #: achieved / requested real-time factor below which diagnostics say WARN
 WARN_FRACTION = 0.95
 DIAGNOSTICS_PERIOD_S = 1.0
-#: history of the array topics (messages kept for a slow reliable subscriber: 10 s at 10 Hz)
-ARRAY_DEPTH = 100
 FRAME_ID = "spindle"  # the fixed spindle frame X_s Y_s Z_s
-
-LATCHED = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
-                     durability=DurabilityPolicy.TRANSIENT_LOCAL)
-ARRAYS = QoSProfile(depth=ARRAY_DEPTH, reliability=ReliabilityPolicy.RELIABLE)
 
 
 class SpindleSimNode(StoppableNode):
