@@ -29,6 +29,7 @@ from mcap.exceptions import McapError
 from mcap_ros2.decoder import DecoderFactory
 
 from .config import DOF_NAMES, ConfigError, SpindleConfig, config_from_yaml
+from .errors import LogError
 from .interface import (
     ARRAY_TYPE,
     DAMPING,
@@ -48,10 +49,6 @@ __all__ = ["ArraySeries", "LogError", "MatrixSeries", "McapLog", "config_at",
 
 #: what a CDR decoder raises on a message that does not match its schema
 _DECODE_ERRORS = (McapError, ValueError, IndexError, KeyError, TypeError, struct.error)
-
-
-class LogError(ValueError):
-    """The log cannot be read, or has no such topic, column or element. Names what is wrong."""
 
 
 def element_unit(topic: str, row: str, col: str) -> str:

@@ -15,6 +15,8 @@ from typing import Any, Mapping
 
 import yaml
 
+from .errors import ConfigError
+
 #: parameters every ROS 2 node has; accepted and ignored by the schemas
 ROS_BUILTIN_PARAMETERS = ("use_sim_time", "start_type_description_service")
 
@@ -22,10 +24,6 @@ ROS_BUILTIN_PARAMETERS = ("use_sim_time", "start_type_description_service")
 def is_builtin(name: str) -> bool:
     """A parameter rclpy itself declares (``use_sim_time``, ``qos_overrides.*``, ...)."""
     return name in ROS_BUILTIN_PARAMETERS or name.startswith("qos_overrides.")
-
-
-class ConfigError(ValueError):
-    """A parameter is missing, of the wrong type or out of range. The message names it."""
 
 
 class _Loader(yaml.SafeLoader):

@@ -13,7 +13,7 @@ from typing import Sequence
 import numpy as np
 
 from ..config import DOF_NAMES, LOAD_NAMES, global_spec
-from ..model import Bearing, EquilibriumError, bearing_displacement
+from ..model import Bearing, bearing_displacement
 from .common import UsageError, config_from_args, finite_float, parser, print_json, run
 from .spindle_modes import MATRIX_UNITS, format_matrix, format_vector
 
@@ -107,7 +107,7 @@ def _main(argv) -> int:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    return run(PROG, lambda: _main(argv), failures=(EquilibriumError,))
+    return run(PROG, lambda: _main(argv))
 
 
 if __name__ == "__main__":

@@ -15,23 +15,18 @@ import signal
 import sys
 import tempfile
 import threading
-from typing import Callable, Sequence
+from typing import Callable
 
 import numpy as np
 
 from ..config import ConfigError, SpindleConfig, load_config, shipped_config, shipped_names
+from ..errors import EXIT_FAILURE, EXIT_USAGE, InputError, RunFailure, UsageError
 
-EXIT_FAILURE = 1
-EXIT_USAGE = 2
 #: the arrays of a run may take at most this fraction of the physical memory
 MEMORY_FRACTION = 0.5
 #: a negative number as an argument value, scientific notation and inf/nan included
 NEGATIVE_NUMBER = re.compile(r"^-(?:(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?|inf|infinity|nan)$",
                              re.IGNORECASE)
-
-
-class UsageError(Exception):
-    """A bad argument; the message names it."""
 
 
 class Parser(argparse.ArgumentParser):
@@ -40,7 +35,11 @@ class Parser(argparse.ArgumentParser):
 
     def __init__(self, *args, **kwargs):
         super().__init__(*args, **kwargs)
-        self._negative_number_matcher = NEGATIVE_NUMBER
+        # argparse has no public setting for what a negative number looks like; its private
+        # pattern (CPython 3.10-3.14) is replaced here only, and only where it exists: without
+        # it, negative numbers in plain notation still parse (test/test_library_hooks.py)
+        if isinstance(getattr(self, "_negative_number_matcher", None), re.Pattern):
+            self._negative_number_matcher = NEGATIVE_NUMBER
 
     def error(self, message: str):  # noqa: D401 - argparse API
         raise UsageError(message)
@@ -192,12 +191,12 @@ def check_signals() -> None:
         raise KeyboardInterrupt()
 
 
-def run(prog: str, body: Callable[[], int | None], errors: Sequence[type] = (),
-        failures: Sequence[type] = ()) -> int:
-    """Run a CLI body. ConfigError, UsageError and the given ``errors`` (bad input) become one
-    line on stderr and exit code 2; the given ``failures`` (run-time: divergence, no
-    equilibrium) one line and exit code 1. Ctrl-C exits 130, SIGTERM 143 (the usual 128 + the
-    signal number), a closed pipe 0, all without a traceback."""
+def run(prog: str, body: Callable[[], int | None]) -> int:
+    """Run a CLI body. An :class:`~rotor_bearing_sim.errors.InputError` (bad input: argument,
+    configuration, input file) becomes one line on stderr and exit code 2, a
+    :class:`~rotor_bearing_sim.errors.RunFailure` (divergence, no equilibrium, a node failing)
+    one line and exit code 1. Ctrl-C exits 130, SIGTERM 143 (the usual 128 + the signal
+    number), a closed pipe 0, all without a traceback."""
     main_thread = threading.current_thread() is threading.main_thread()
     previous = {}
     if main_thread:
@@ -209,10 +208,10 @@ def run(prog: str, body: Callable[[], int | None], errors: Sequence[type] = (),
         code = body() or 0
         check_signals()  # a stop request swallowed on the way: the run was still interrupted
         return code
-    except tuple(failures) as e:
+    except RunFailure as e:
         print(f"{prog}: error: {e}", file=sys.stderr)
         return EXIT_FAILURE
-    except (UsageError, ConfigError, *errors) as e:
+    except InputError as e:
         print(f"{prog}: error: {e}", file=sys.stderr)
         return EXIT_USAGE
     except KeyboardInterrupt:

@@ -31,8 +31,8 @@ import time
 from typing import Sequence
 
 from ..config import SpindleConfig, load_config, to_yaml
-from ..model import EquilibriumError
-from ..model.dynamics import DivergenceError, Simulator
+from ..errors import ProbeError
+from ..model.dynamics import Simulator
 from .common import UsageError, config_file, parser, positive_float, print_json, run, sample_count
 
 PROG = "spindle_bench"
@@ -121,10 +121,6 @@ def time_models(models: dict[str, Simulator], duration: float, repeat: int) -> d
                      "simulated_s": simulated,
                      "first_call_s": first[name]}
     return out
-
-
-class ProbeError(RuntimeError):
-    """The fresh interpreter that times the JIT warm-up failed."""
 
 
 def probe(cfg: SpindleConfig, cache_dir: str | None) -> dict:
@@ -247,8 +243,7 @@ def _main(argv) -> int:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    return run(PROG, lambda: _main(argv), failures=(EquilibriumError, DivergenceError,
-                                                        ProbeError))
+    return run(PROG, lambda: _main(argv))
 
 
 if __name__ == "__main__":

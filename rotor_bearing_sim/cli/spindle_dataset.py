@@ -18,9 +18,8 @@ import os
 import re
 from typing import Sequence
 
-from ..dataset.build import OutputError, build
+from ..dataset.build import build
 from ..dataset.cases import expand
-from ..dataset.schedulers import SchedulerError
 from ..dataset.study import read_study, shipped_studies, study_file
 from .common import UsageError, parser, run, sample_count
 
@@ -81,7 +80,7 @@ def _main(argv) -> int:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    return run(PROG, lambda: _main(argv), errors=(OutputError,), failures=(SchedulerError,))
+    return run(PROG, lambda: _main(argv))
 
 
 if __name__ == "__main__":

@@ -34,6 +34,7 @@ from typing import Sequence
 
 from .. import envelope_analysis, log_analysis, plots
 from ..config import ConfigError, SpindleConfig, to_yaml
+from ..errors import NodeFailure
 from ..interface import (
     ACCELERATION_COLUMNS,
     CLOCK,
@@ -42,7 +43,6 @@ from ..interface import (
     POSE_COLUMNS,
     STIFFNESS_COLUMNS,
 )
-from ..logs import LogError
 from . import common
 
 PROG = "spindle_demo"
@@ -66,10 +66,6 @@ LEVELS = {0: "OK", 1: "WARN", 2: "ERROR", 3: "STALE"}
 #: not strictly periodic; the monitor's cepstral pre-whitening removes strictly periodic
 #: components (the healthy bearing's varying-compliance comb at BPFO among them)
 CAGE_SLIP = 0.01
-
-
-class NodeFailure(RuntimeError):
-    """A node exited with an error or did not finish in time."""
 
 
 def build_parser() -> common.Parser:
@@ -386,7 +382,7 @@ def _main(argv) -> int:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    return common.run(PROG, lambda: _main(argv), errors=(LogError,), failures=(NodeFailure,))
+    return common.run(PROG, lambda: _main(argv))
 
 
 if __name__ == "__main__":

@@ -24,7 +24,6 @@ import sys
 
 from .. import envelope_analysis, log_analysis
 from ..interface import ACCELEROMETERS, POSE
-from ..logs import LogError
 from ..monitoring import FAULTS
 from . import common
 
@@ -223,7 +222,7 @@ def main(argv=None) -> int:
             text(result.as_dict())
         return 0
 
-    return common.run(PROG, body, errors=(LogError,))
+    return common.run(PROG, body)
 
 
 if __name__ == "__main__":

@@ -18,7 +18,7 @@ from typing import Sequence
 import numpy as np
 
 from ..config import DOF_NAMES, FREQUENCY_KEYS, LOAD_NAMES, SpindleConfig, global_spec
-from ..model import EquilibriumError, Rotor, campbell, eq68_frequencies, static_equilibrium
+from ..model import Rotor, campbell, eq68_frequencies, static_equilibrium
 from .common import config_from_args, finite_float, parser, print_json, run
 
 PROG = "spindle_modes"
@@ -171,7 +171,7 @@ def _main(argv) -> int:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    return run(PROG, lambda: _main(argv), failures=(EquilibriumError,))
+    return run(PROG, lambda: _main(argv))
 
 
 if __name__ == "__main__":

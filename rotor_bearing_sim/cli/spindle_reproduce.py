@@ -27,8 +27,6 @@ import numpy as np
 from .. import plots
 from ..config import DOF_NAMES
 from ..logs import element_unit
-from ..model import EquilibriumError
-from ..model.dynamics import DivergenceError
 from ..monitoring import FAULTS, fault_bands
 from ..reproduction import cases, fault_signatures, items, paper
 from ..reproduction.text import fmt_pct, pct, si
@@ -803,7 +801,7 @@ def _main(argv) -> int:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    return common.run(PROG, lambda: _main(argv), failures=(EquilibriumError, DivergenceError))
+    return common.run(PROG, lambda: _main(argv))
 
 
 if __name__ == "__main__":

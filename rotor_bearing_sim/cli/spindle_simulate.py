@@ -24,8 +24,7 @@ from typing import Sequence
 import numpy as np
 
 from ..config import ConfigError, SpindleConfig, to_yaml
-from ..model import EquilibriumError
-from ..model.dynamics import DivergenceError, Simulator
+from ..model.dynamics import Simulator
 from .common import (
     UsageError,
     check_signals,
@@ -221,7 +220,7 @@ def _main(argv) -> int:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    return run(PROG, lambda: _main(argv), failures=(EquilibriumError, DivergenceError))
+    return run(PROG, lambda: _main(argv))
 
 
 if __name__ == "__main__":

@@ -10,16 +10,13 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Callable, Generator, Sequence
 
+from ..errors import OutputError
 from . import store
 from .cases import Case
 from .progress import Progress
 from .runner import Task
 from .schedulers import dask_cluster, local_pool
 from .study import Study
-
-
-class OutputError(Exception):
-    """The output directory cannot take this study; the message says why."""
 
 
 @dataclass

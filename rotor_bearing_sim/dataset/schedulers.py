@@ -13,15 +13,11 @@ from concurrent.futures.process import BrokenProcessPool
 from multiprocessing import get_context
 from typing import Any, Generator, Sequence
 
+from ..errors import SchedulerError
 from .runner import Task, compute
 
 #: how often a pool worker checks that the study's process is still there, s
 PARENT_CHECK_S = 1.0
-
-
-class SchedulerError(RuntimeError):
-    """The scheduler cannot run the cases (a worker died, the cluster is unreachable, a case
-    raised: e.g. its file could not be written)."""
 
 
 def _case_error(task: Task, e: Exception) -> SchedulerError:

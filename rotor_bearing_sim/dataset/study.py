@@ -29,6 +29,7 @@ from ..config import (
     shipped_config_dirs,
     validate_parameter,
 )
+from ..errors import StudyError
 from ..schema import load_params_document
 
 #: the signals a case can record (each a sample array of the twin's topic contract)
@@ -41,10 +42,6 @@ MAX_CASES = 1_000_000
 SEED_PARAMETER = "faults.seed"
 #: the shipped studies' folder, below each shipped configurations' folder
 STUDIES = "studies"
-
-
-class StudyError(ConfigError):
-    """A bad study file; the message names the file and the field."""
 
 
 @dataclass(frozen=True)

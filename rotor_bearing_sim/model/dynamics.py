@@ -33,6 +33,7 @@ from numba import njit
 from numpy.typing import ArrayLike
 
 from ..config import SENSOR_DIRECTIONS, AccelerometerConfig, BearingFaults, SpindleConfig
+from ..errors import DivergenceError
 from . import kernel
 from .equilibrium import quasi_linear_equilibrium, static_equilibrium
 from .faults import CageSlip
@@ -79,16 +80,6 @@ H_N = 19
 STATUS_OK = 0
 STATUS_NONFINITE = 1
 STATUS_CRUSHED = 2
-
-
-class DivergenceError(RuntimeError):
-    """The integration stopped: non-finite state or a ball deformation past the bound.
-    ``time`` (s) is when; ``samples`` holds the samples of the batch completed before it."""
-
-    def __init__(self, message: str, time: float, samples: "Samples"):
-        super().__init__(message)
-        self.time = time
-        self.samples = samples
 
 
 @dataclass(frozen=True)

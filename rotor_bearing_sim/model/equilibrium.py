@@ -12,12 +12,9 @@ from typing import Callable
 import numpy as np
 from numpy.typing import ArrayLike
 
+from ..errors import EquilibriumError
 from .bearing import Bearing
 from .rotor import Rotor
-
-
-class EquilibriumError(RuntimeError):
-    """No static equilibrium: Newton did not converge, or a ball would be crushed."""
 
 
 def _newton(residual: Callable[[np.ndarray], tuple[np.ndarray, np.ndarray, float]],

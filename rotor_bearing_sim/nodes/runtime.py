@@ -18,16 +18,16 @@ from typing import Any, Callable, Mapping, Sequence
 import rclpy
 from rclpy.duration import Duration
 from rclpy.executors import Executor, ExternalShutdownException, SingleThreadedExecutor
-from rclpy.impl.implementation_singleton import rclpy_implementation as _rclpy
 from rclpy.node import Node
 from rclpy.qos import ReliabilityPolicy
 from rclpy.signals import SignalHandlerOptions
 from rclpy.utilities import remove_ros_args
 
+from ..errors import EXIT_FAILURE, EXIT_USAGE, InputError, RunFailure
 from ..schema import ConfigError, ParamSpec, check_document_shape, flatten, load_params_document
 from . import parameters, qos, stop_request
+from .rcl_errors import RCLError, UnknownROSArgsError
 
-EXIT_USAGE = 2
 #: longest wait at exit for reliable subscribers to acknowledge the last messages, s. A reader
 #: whose process died is only dropped after its participant's lease (Fast DDS: 20 s), so it
 #: holds the wait to this bound: below the 3 s a stop should take and the 5 s after which
@@ -172,18 +172,20 @@ def run(prog: str, make_node: Callable[..., StoppableNode], args=None, help_text
     SIGINT/SIGTERM (or ``node.finished``), stop, drain, close and destroy it. A stop requested
     before (:mod:`rotor_bearing_sim.nodes.stop_request`, while the node module imported)
     returns 0 without starting the node. Returns the exit status: 0; 2 with one line on stderr
-    for a bad argument, parameter or parameters file."""
+    for a bad argument, parameter or parameters file (an
+    :class:`~rotor_bearing_sim.errors.InputError` building the node); 1 with one line for a
+    :class:`~rotor_bearing_sim.errors.RunFailure` building it."""
     argv = sys.argv if args is None else args
     try:  # before rcl parses them (remove_ros_args does): its errors are several lines
         files = {path: check_params_file(path) for path in ros_params_files(argv)}
         extra = remove_ros_args(argv)[1:]
-    except ConfigError as e:
+    except InputError as e:
         print(f"{prog}: error: {e}", file=sys.stderr)
         return EXIT_USAGE
-    except _rclpy.UnknownROSArgsError as e:
+    except UnknownROSArgsError as e:
         print(f"{prog}: error: unknown ROS arguments {e}", file=sys.stderr)
         return EXIT_USAGE
-    except _rclpy.RCLError as e:  # rcl rejected the --ros-args
+    except RCLError as e:  # rcl rejected the --ros-args
         print(f"{prog}: error: {rcl_reason(e)}", file=sys.stderr)
         return EXIT_USAGE
     if "-h" in extra or "--help" in extra:
@@ -203,7 +205,7 @@ def run(prog: str, make_node: Callable[..., StoppableNode], args=None, help_text
         qos.use_fast_heartbeats()
         try:
             rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.NO)
-        except _rclpy.RCLError as e:  # rcl rejected the --ros-args
+        except RCLError as e:  # rcl rejected the --ros-args
             print(f"{prog}: error: {rcl_reason(e)}", file=sys.stderr)
             return EXIT_USAGE
         try:
@@ -231,9 +233,12 @@ def _spin(prog: str, make_node, files: Mapping[str, Mapping], executor) -> int:
                        for name in flat)
     try:
         node = make_node(shared_parameters=shared)
-    except ConfigError as e:
+    except InputError as e:
         print(f"{prog}: error: {e}", file=sys.stderr)
         return EXIT_USAGE
+    except RunFailure as e:
+        print(f"{prog}: error: {e}", file=sys.stderr)
+        return EXIT_FAILURE
     finally:
         qos.forget_fast_heartbeats()  # read with the node's participant
     try:

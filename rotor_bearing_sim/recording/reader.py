@@ -32,25 +32,13 @@ from mcap.records import Channel, Chunk, ChunkIndex, Footer, McapRecord, Message
 from mcap.stream_reader import CRCValidationError, breakup_chunk, get_chunk_data_stream
 from mcap.writer import MCAP0_MAGIC
 
+from ..errors import CorruptRecording, RecordingError
 from .ros2_mcap import QOS_KEY, Qos, parse_qos_profiles
 
 _HEAD = struct.Struct("<BQ")  # a record's opcode and length
 _FOOTER_BYTES = _HEAD.size + 20 + len(MCAP0_MAGIC)  # footer record + closing magic
 #: what a damaged record can raise while it is parsed or decompressed
 _DAMAGE = (McapError, ValueError, RuntimeError, struct.error, MemoryError, zstandard.ZstdError)
-
-
-class RecordingError(ValueError):
-    """A recording cannot be read; the message names the file and what is wrong."""
-
-
-class CorruptRecording(RecordingError):
-    """A damaged record: ``path``, ``offset`` (bytes from the file's start), ``record`` (which
-    one) and ``cause``."""
-
-    def __init__(self, path: Path, offset: int, record: str, cause: str):
-        super().__init__(f"{path}: corrupt {record} at byte {offset}: {cause}")
-        self.path, self.offset, self.record, self.cause = path, offset, record, cause
 
 
 @dataclass(frozen=True)

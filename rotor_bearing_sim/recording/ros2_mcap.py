@@ -24,6 +24,8 @@ from typing import Any, Iterable, Mapping, Sequence
 
 import yaml
 
+from ..errors import DefinitionNotFound
+
 PROFILE = "ros2"
 MESSAGE_ENCODING = "cdr"
 METADATA_VERSION = 9
@@ -46,10 +48,6 @@ _PRIMITIVES = frozenset({"bool", "byte", "char", "float32", "float64", "int8", "
                          "uint16", "int32", "uint32", "int64", "uint64", "string"})
 _ROS_NAME = "[a-zA-Z][a-zA-Z0-9_]*"
 _TYPE_NAME = re.compile(rf"^({_ROS_NAME})/(?:({_ROS_NAME})/)?({_ROS_NAME})$")
-
-
-class DefinitionNotFound(LookupError):
-    """No installed interface file for a type."""
 
 
 def share_directory(package: str) -> Path:
