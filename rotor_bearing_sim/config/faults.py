@@ -1,4 +1,4 @@
-"""Faults of a bearing (CONVENTIONS.md, "Faults and sensors"): spalls, waviness, ball diameter
+"""Faults of a bearing (docs/conventions.md, "Faults and sensors"): spalls, waviness, ball diameter
 deviations and cage slip as frozen dataclasses, their parameters ``bearings.<name>.faults.…``
 (all settable while the twin runs) and their parsing from flat parameters."""
 from __future__ import annotations
@@ -15,7 +15,7 @@ SPALL_PROFILES = ("rectangular", "half_sine")
 
 @dataclass(frozen=True)
 class Spall:
-    """A localized defect (CONVENTIONS.md, "Faults and sensors"): arc ``width`` (m), ``depth``
+    """A localized defect (docs/conventions.md, "Faults and sensors"): arc ``width`` (m), ``depth``
     (m; 0 = none), ``profile`` over the width, width growth ``growth_rate`` (m per simulated
     second) up to ``max_width`` (m; 0 = no limit)."""
 

@@ -1,5 +1,6 @@
-"""Housing accelerometers (CONVENTIONS.md, "Faults and sensors"): their frozen dataclass, their
-parameters ``sensors.accelerometers.<name>.<field>`` and their parsing from flat parameters."""
+"""Housing accelerometers (docs/conventions.md, "Faults and sensors"): their frozen dataclass,
+their parameters ``sensors.accelerometers.<name>.<field>`` and their parsing from flat
+parameters."""
 from __future__ import annotations
 
 import math
@@ -15,7 +16,7 @@ SENSOR_PREFIX = "sensors.accelerometers"
 
 @dataclass(frozen=True)
 class AccelerometerConfig:
-    """One housing accelerometer (CONVENTIONS.md, "Faults and sensors"): on the housing of
+    """One housing accelerometer (docs/conventions.md, "Faults and sensors"): on the housing of
     bearing ``bearing``, along ``direction`` (x, y, z of X_s Y_s Z_s); the housing is a linear
     single-DOF resonator m_h ẍ_h + c_h ẋ_h + k_h x_h = F^b_d(t) − F^b_d(0) of resonance
     ``natural_frequency`` f_h (Hz), ``damping_ratio`` ζ_h and modal ``mass`` m_h (kg), driven
