@@ -9,7 +9,7 @@ from dataclasses import dataclass
 
 CITATION = ("F. M. A. El-Saeidy, \"Time-varying total stiffness matrix of a rigid machine "
             "spindle-angular contact ball bearings assembly: Theory and analytical/experimental "
-            "verifications\", Shock and Vibration 18 (2011) 641–670, doi:10.3233/SAV-2010-0588")
+            "verifications\", Shock and Vibration 18 (2011) 641–670")
 
 
 # --- Tables 8-10: natural frequencies of the grinding spindle (Table 6, 100 N preload) ---------
