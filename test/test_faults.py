@@ -259,7 +259,7 @@ EVERY_FAULT_KIND = {
 
 @pytest.mark.parametrize("kind", EVERY_FAULT_KIND)
 def test_the_preload_reaction_is_the_healthy_bearings(kind):
-    """F^b(0) = (0, 0, preload, 0, 0) of each bearing whatever its faults (CONVENTIONS.md: the
+    """F^b(0) = (0, 0, preload, 0, 0) of each bearing whatever its faults (docs/conventions.md: the
     preload reaction is balanced inside the bearing arrangement): the axial preload on the
     outer ring, no radial force or moment."""
     for b in load_config(None, EVERY_FAULT_KIND[kind]).bearings:

@@ -1,15 +1,16 @@
 """Real-time dynamics: the nonlinear 5-DOF rotor on its bearings, integrated by a compiled
 fixed-step RK4.
 
-    M q̈ + G(Ωs) q̇ + Σ_b T_bᵀ [F_b(T_b q, T_b q̇, ψc) − F_b(0, 0, ψc)] = F_u(φs) + m g + F_static
-                                                                        + T(L_cut)ᵀ W
+    M q̈ + G(Ωs) q̇ + Σ_b T_bᵀ [F_b(T_b q, T_b q̇, ψc) − F_b(0)] = F_u(φs) + m g + F_static
+                                                                 + T(L_cut)ᵀ W
 
 (Eqs 17, 18, 30–31, 52, 56–58). F_b is the elastic + damping load of bearing b on its outer ring
 from :mod:`.kernel`; its preload reaction F_b(0) is balanced inside the bearing arrangement, so
 q = 0 is the preloaded, externally unloaded state. F_b(0), the housing sensors' reference
 F^b_d(0) and the rest state (static equilibrium) are the healthy bearings', whatever the
-faults: a fault set at the start and one set at run time give the same run. The shaft angle φs = ∫Ωs dt and each cage angle
-ψc = (Ωc/Ωs)·φs are integrated, so a speed change between batches is continuous.
+faults: a fault set at the start and one set at run time give the same run. The shaft angle
+φs = ∫Ωs dt and each cage angle ψc = (Ωc/Ωs)·φs are integrated, so a speed change between
+batches is continuous.
 ``contact_model: quasi_linear`` replaces the bracket by K^cg(q, ψc) q + D^cg(q, ψc) q̇ (Eq 67),
 ``coupling: diagonal`` by the diagonals (K_inc, D_inc); ``cage_rotation: false`` freezes ψc = 0
 (the standard formulation, K_std).
@@ -36,6 +37,7 @@ from numba import njit
 from numpy.typing import ArrayLike
 
 from ..config import SENSOR_DIRECTIONS, AccelerometerConfig, SpindleConfig
+from ..errors import DivergenceError
 from . import kernel
 from .equilibrium import quasi_linear_equilibrium, static_equilibrium
 from .faults import CageSlip, without_faults
@@ -100,16 +102,6 @@ Output = namedtuple("Output", ("t", "q", "qd", "qdd", "loads", "acc", "k", "d"))
 STATUS_OK = 0
 STATUS_NONFINITE = 1
 STATUS_CRUSHED = 2
-
-
-class DivergenceError(RuntimeError):
-    """The integration stopped: non-finite state or a ball deformation past the bound.
-    ``time`` (s) is when; ``samples`` holds the samples of the batch completed before it."""
-
-    def __init__(self, message: str, time: float, samples: "Samples"):
-        super().__init__(message)
-        self.time = time
-        self.samples = samples
 
 
 @dataclass(frozen=True)
