@@ -20,7 +20,7 @@ export NUMBA_CACHE_DIR ?= $(CURDIR)/.numba_cache/$(MODEL_HASH)
 DURATION ?= 10
 OUT      ?= demo_output
 
-.PHONY: setup demo test bench soak reproduce clean constraints
+.PHONY: setup demo test test-fast bench soak reproduce clean constraints
 
 setup: $(STAMP)
 
@@ -49,8 +49,12 @@ constraints:
 demo: $(STAMP)
 	$(BIN)/spindle_demo --duration $(DURATION) --out $(OUT)
 
+# every test, the 25 slowest named; test-fast: the quick ones (markers in setup.cfg)
 test: $(STAMP)
-	$(BIN)/python -m pytest -q test
+	$(BIN)/python -m pytest -q --durations=25 test
+
+test-fast: $(STAMP)
+	$(BIN)/python -m pytest -q -m "not (slow or ros or realtime or packaging)" test
 
 bench: $(STAMP)
 	$(BIN)/spindle_bench

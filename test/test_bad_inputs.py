@@ -1,11 +1,16 @@
-"""The corpus of bad inputs, for every tool run as a user runs it (console scripts in a
-subprocess, from a scratch directory): each exits 2 with exactly one line on stderr naming the
-offending option, parameter or file, never a traceback. The node rows fail before the node
-spins (parameters and files are checked at start-up); they carry a short ``max_duration`` or
-time limit so that a row that is wrongly accepted fails quickly instead of running on."""
+"""The corpus of bad inputs, for every tool: each exits 2 with exactly one line on stderr naming
+the offending option, parameter or file, never a traceback. Every row runs in this process
+through the tool's ``main(argv)`` (from a scratch directory, stdout and stderr captured at the
+file descriptors, so that what rcl prints counts too); one row per executable runs as a user
+runs it, the console script in a subprocess, to prove its exit status. The node rows fail
+before the node spins (parameters and files are checked at start-up); a node row wrongly
+accepted is stopped after ``NODE_TIMEOUT_S`` (the spin loop's stop request) and fails."""
+import importlib
 import math
 import subprocess
 import sys
+import threading
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
@@ -110,14 +115,52 @@ def scratch(tmp_path_factory) -> Path:
     return d
 
 
-def run_tool(scratch: Path, tool: str, args) -> subprocess.CompletedProcess:
+@dataclass(frozen=True)
+class Result:
+    returncode: int
+    stdout: str
+    stderr: str
+
+
+def run_tool(scratch: Path, tool: str, args) -> Result:
+    """The console script ``tool`` with ``args`` in a subprocess, from ``scratch``."""
     exe = BIN / tool
     assert exe.exists(), f"console script {exe} missing: pip install -e . first"
     try:
-        return subprocess.run([str(exe), *args], cwd=scratch, capture_output=True, text=True,
-                              timeout=NODE_TIMEOUT_S if tool in NODES else 300)
+        res = subprocess.run([str(exe), *args], cwd=scratch, capture_output=True, text=True,
+                             timeout=NODE_TIMEOUT_S if tool in NODES else 300)
     except subprocess.TimeoutExpired:
         pytest.fail(f"{tool} {' '.join(args)}: still running after {NODE_TIMEOUT_S} s (accepted)")
+    return Result(res.returncode, res.stdout, res.stderr)
+
+
+def call_main(tool: str, args, capfd) -> Result:
+    """``tool``'s ``main`` in this process (the node modules' take the whole command line,
+    the CLIs' their arguments); argparse's own exits (``--help``) give their status."""
+    if tool in NODES:
+        from rotor_bearing_sim.nodes import stop_request
+
+        main = importlib.import_module(f"rotor_bearing_sim.nodes.{tool}").main
+        watchdog = threading.Timer(NODE_TIMEOUT_S, stop_request.REQUESTED.set)
+        watchdog.start()
+        try:
+            code = main([tool, *args])
+        finally:
+            watchdog.cancel()
+    else:
+        main = importlib.import_module(f"rotor_bearing_sim.cli.{tool}").main
+        try:
+            code = main(list(args))
+        except SystemExit as e:
+            code = e.code if isinstance(e.code, int) else 1
+    out, err = capfd.readouterr()
+    return Result(code, out, err)
+
+
+@pytest.fixture
+def in_scratch(scratch, monkeypatch):
+    monkeypatch.chdir(scratch)
+    return scratch
 
 
 NODES = ("spindle_sim", "mcap_recorder", "mcap_player", "spindle_monitor")
@@ -261,9 +304,13 @@ def _id(row) -> str:
     return f"{row[0]} {' '.join(row[1])}"[:80]
 
 
-@pytest.mark.parametrize("tool, args, names", ROWS, ids=[_id(r) for r in ROWS])
-def test_bad_input_exits_2_with_one_line(scratch, tool, args, names):
-    res = run_tool(scratch, tool, args)
+def _params(rows, name=_id) -> list:
+    """The rows as pytest parameters, the nodes' marked ``ros`` (they start an rclpy context)."""
+    return [pytest.param(*r, id=name(r), marks=[pytest.mark.ros] if r[0] in NODES else [])
+            for r in rows]
+
+
+def check_one_line(res: Result, tool: str, names: str) -> None:
     assert "Traceback" not in res.stderr, res.stderr
     lines = res.stderr.strip().splitlines()
     assert res.returncode == 2, (res.returncode, res.stderr[-2000:])
@@ -273,11 +320,26 @@ def test_bad_input_exits_2_with_one_line(scratch, tool, args, names):
         assert res.stdout == ""
 
 
+@pytest.mark.parametrize("tool, args, names", _params(ROWS))
+def test_bad_input_exits_2_with_one_line(in_scratch, capfd, tool, args, names):
+    check_one_line(call_main(tool, args, capfd), tool, names)
+
+
+#: the first row of each executable, run as its console script
+FIRST_ROWS = [row for i, row in enumerate(ROWS) if row[0] not in {r[0] for r in ROWS[:i]}]
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("tool, args, names", _params(FIRST_ROWS, lambda r: r[0]))
+def test_console_script_exits_2_with_one_line(scratch, tool, args, names):
+    check_one_line(run_tool(scratch, tool, args), tool, names)
+
+
 @pytest.mark.parametrize("tool", ["spindle_modes", "bearing_stiffness", "spindle_simulate",
                                   "spindle_bench", "spindle_fft", "spindle_demo",
                                   "spindle_reproduce", "spindle_dataset"])
-def test_help_is_plain_text(scratch, tool):
+def test_help_is_plain_text(in_scratch, capfd, tool):
     """--help speaks to users: no reST markup, no references to the project's issues."""
-    res = run_tool(scratch, tool, ["--help"])
+    res = call_main(tool, ["--help"], capfd)
     assert res.returncode == 0 and res.stdout.startswith("usage:"), res.stderr
     assert "``" not in res.stdout and "issue" not in res.stdout.lower()
