@@ -1,10 +1,12 @@
 """Throughput of ``spindle_dataset``: the same study on 1 and on 2 local workers, side by side
-in one run (cases per minute and their ratio; target ≥ 1.7× on a 2-core machine), the per-case
-overhead of a 10 s case (everything but the integration and the monitor's analysis: the
-simulator's set-up with the warm compiled-kernel cache, writing the file and record; target
-≤ 5 % of the case's wall time) and the stored size against the raw array bytes (≤ 1.2×).
+in one run (cases per minute and their ratio; target ≥ 1.7× on a 2-core machine for 8 cases
+of 1 s), simulated seconds per wall second of the study beside the integrator's own, the
+per-case shares of a 5 s case (integration, analysis, set-up with the warm compiled-kernel
+cache, writing the file and record; target: the integration ≥ 60 % of the case's wall time
+with the default analysis) and the stored size against the raw array bytes (≤ 1.2×).
 
-    python benchmarks/dataset_throughput.py [--cases 8] [--duration 2] [--long 10]
+    python benchmarks/dataset_throughput.py [--cases 8] [--duration 1] [--long 5]
+                                            [--analysis indicators|envelope]
 
 Prints the figures, with the CPU time the workers got (on a shared machine, fewer CPUs than
 workers bound the speed-up); runs in temporary directories it removes.
@@ -21,13 +23,13 @@ import time
 from rotor_bearing_sim.dataset import store
 from rotor_bearing_sim.dataset.build import build
 from rotor_bearing_sim.dataset.cases import expand
-from rotor_bearing_sim.dataset.study import parse_study
+from rotor_bearing_sim.dataset.study import ANALYSES, parse_study
 
 SIGNALS = ["accelerometers"]  # the default
 
 
-def study(cases: int, duration: float):
-    doc = {"duration": duration, "signals": SIGNALS,
+def study(cases: int, duration: float, analysis: str):
+    doc = {"duration": duration, "signals": SIGNALS, "analysis": analysis,
            "fixed": {"bearings.left.faults.outer_race.width": 1.0e-3,
                      "bearings.left.faults.cage_slip": 0.01},
            "vary": {"bearings.left.faults.outer_race.depth": [0.0, 2.0e-5]},
@@ -72,44 +74,48 @@ class _Clock:
 
 def main() -> None:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    p.add_argument("--cases", type=int, default=12)
-    p.add_argument("--duration", type=float, default=2.0, help="s per case")
-    p.add_argument("--long", type=float, default=10.0, help="s of the overhead case")
+    p.add_argument("--cases", type=int, default=8)
+    p.add_argument("--duration", type=float, default=1.0, help="s per case")
+    p.add_argument("--long", type=float, default=5.0, help="s of the shares' case")
+    p.add_argument("--analysis", choices=ANALYSES, default=ANALYSES[0])
     args = p.parse_args()
-    s, cases = study(args.cases, args.duration)
-    print(f"{len(cases)} cases of {args.duration:g} s ({', '.join(SIGNALS)}), "
-          f"{os.cpu_count()} CPUs; wall time includes starting the workers")
+    s, cases = study(args.cases, args.duration, args.analysis)
+    print(f"{len(cases)} cases of {args.duration:g} s ({', '.join(SIGNALS)}; analysis "
+          f"{args.analysis}), {os.cpu_count()} CPUs; wall time includes starting the workers "
+          "and loading their kernels")
     rates, steady = {}, {}
     for workers in (1, 2):
         wall, cpu, times, records = run(s, cases, workers)
         rates[workers] = 60.0 * len(records) / wall
-        # once every worker has finished its first case (started, loaded the kernels)
+        # once every worker has finished its first case
         steady[workers] = 60.0 * (len(times) - workers) / (times[-1] - times[workers - 1])
         raw = sum(r["raw_bytes"] for r in records)
         stored = sum(r["bytes"] for r in records)
+        simulated = args.duration * len(records)
+        integrating = sum(r["simulate_s"] for r in records)
         print(f"  {workers} worker{'s' if workers > 1 else ' '}: {wall:6.1f} s, "
               f"{rates[workers]:6.1f} cases/min ({steady[workers]:6.1f} after each worker's "
-              f"first case); the workers got {cpu / wall:.2f} CPUs on average; stored "
-              f"{stored / 1e6:.1f} MB = {stored / raw:.3f} × the raw {raw / 1e6:.1f} MB")
+              f"first case), {simulated / wall:.2f} simulated s per wall s (one integrator "
+              f"alone: {simulated / integrating:.2f}); the workers got {cpu / wall:.2f} CPUs "
+              f"on average; stored {stored / 1e6:.1f} MB = {stored / raw:.3f} × the raw "
+              f"{raw / 1e6:.1f} MB")
     print(f"  speed-up 2 vs 1 worker: {rates[2] / rates[1]:.2f}× overall, "
           f"{steady[2] / steady[1]:.2f}× after the first cases (target ≥ 1.7×)")
 
-    long_study, long_cases = study(4, args.long)
+    long_study, long_cases = study(4, args.long, args.analysis)
     _, _, _, records = run(long_study, long_cases, 1)
     records.sort(key=lambda r: r["index"])
-    print(f"per-case overhead of a {args.long:g} s case on one worker (the first case of a "
-          "worker also loads the compiled kernels):")
+    print(f"shares of a {args.long:g} s case's wall time on one worker (analysis "
+          f"{args.analysis}):")
     shares = []
     for r in records:
-        overhead = r["wall_time_s"] - r["simulate_s"] - r["analyse_s"]
-        share = 100.0 * overhead / r["wall_time_s"]
-        shares.append(share)
-        print(f"  {r['id']}: wall {r['wall_time_s']:.2f} s = integration "
-              f"{r['simulate_s']:.2f} + analysis {r['analyse_s']:.2f} + set-up "
-              f"{r['setup_s']:.2f} + writing {r['write_s']:.2f} (+ rest "
-              f"{overhead - r['setup_s'] - r['write_s']:.2f}): overhead {share:.1f} %")
-    print(f"  overhead of the warm cases: {statistics.median(shares[1:]):.1f} % "
-          "(target ≤ 5 %)")
+        wall = r["wall_time_s"]
+        shares.append(100.0 * r["simulate_s"] / wall)
+        rest = wall - r["simulate_s"] - r["analyse_s"] - r["setup_s"] - r["write_s"]
+        print(f"  {r['id']}: wall {wall:.2f} s = integration {r['simulate_s']:.2f} "
+              f"({shares[-1]:.0f} %) + analysis {r['analyse_s']:.2f} + set-up "
+              f"{r['setup_s']:.2f} + writing {r['write_s']:.2f} + rest {rest:.2f}")
+    print(f"  integration's share, median: {statistics.median(shares):.0f} % (target ≥ 60 %)")
 
 
 if __name__ == "__main__":

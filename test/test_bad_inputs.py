@@ -60,6 +60,7 @@ PARAMS_FILES = {
     "study_value.yaml": b"duration: 0.5\nvary:\n  speed_rpm: [1000.0, fast]\n",
     "study_range.yaml": b"duration: 0.5\nrandom: {count: 2, ranges: {speed_rpm: [9.0, 1.0]}}\n",
     "study_long.yaml": b"duration: 1.0e+9\n",
+    "study_analysis.yaml": b"duration: 0.5\nanalysis: kurtogram\n",
 }
 #: (file, text of the one error line) for spindle_sim and spindle_simulate
 FAULT_SENSOR_FILES = [
@@ -286,6 +287,7 @@ ROWS = [
     ("spindle_dataset", ["study_value.yaml", "--out", "o"], "vary.speed_rpm[1]"),
     ("spindle_dataset", ["study_range.yaml", "--out", "o"], "random.ranges.speed_rpm"),
     ("spindle_dataset", ["study_long.yaml", "--out", "o"], "duration"),
+    ("spindle_dataset", ["study_analysis.yaml", "--out", "o"], "analysis"),
     ("spindle_dataset", ["study_ok.yaml", "--out", "a_file"], "--out"),
     ("spindle_dataset", ["study_ok.yaml", "--out", UNWRITABLE], "--out"),
     ("spindle_dataset", ["study_ok.yaml", "--out", "o", "--resume"], "--resume"),

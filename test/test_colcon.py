@@ -15,6 +15,8 @@ from pathlib import Path
 
 import pytest
 
+pytestmark = [pytest.mark.packaging, pytest.mark.slow]
+
 REPO = Path(__file__).resolve().parent.parent
 PACKAGE = "rotor_bearing_sim"
 SHIPPED = ("grinding_spindle.yaml", "acbb_7039.yaml", "skf6002_rotor.yaml", "table3_bearing.yaml")

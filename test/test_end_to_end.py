@@ -33,6 +33,8 @@ from rotor_bearing_sim.model import spectra
 from rotor_bearing_sim.model.dynamics import Simulator
 from rotor_bearing_sim.monitoring.monitor import INDICATOR_COLUMNS
 
+pytestmark = [pytest.mark.ros, pytest.mark.slow]
+
 DURATION = 10.0
 FAULT_AT = 4.0
 SETTLE = 0.5  # s of start-up transient left out of the spectra

@@ -17,6 +17,8 @@ from pathlib import Path
 
 import pytest
 
+pytestmark = [pytest.mark.packaging, pytest.mark.slow]
+
 REPO = Path(__file__).resolve().parent.parent
 PACKAGE = "rotor_bearing_sim"
 NOT_SOURCE = (".git", ".venv", ".numba_cache", ".pytest_cache", "__pycache__", "*.egg-info",

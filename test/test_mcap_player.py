@@ -6,6 +6,7 @@ import os
 import signal
 import subprocess
 
+import pytest
 from geometry_msgs.msg import PoseStamped
 from rclpy.qos import DurabilityPolicy, QoSProfile
 from rclpy.serialization import serialize_message
@@ -22,6 +23,8 @@ from test_mcap_recorder import same_cdr
 from rotor_bearing_sim.recording.reader import RecordingReader
 from rotor_bearing_sim.recording.ros2_mcap import INFINITE_NS, Qos
 from rotor_bearing_sim.recording.writer import Recording
+
+pytestmark = pytest.mark.ros
 
 LATCHED_HISTORY = QoSProfile(depth=10, durability=DurabilityPolicy.TRANSIENT_LOCAL)
 T0 = 1_700_000_000 * 10**9  # log time of the first message, ns

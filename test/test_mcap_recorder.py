@@ -28,6 +28,8 @@ from std_msgs.msg import Float64MultiArray, String
 
 from rotor_bearing_sim.recording import ros2_mcap
 
+pytestmark = pytest.mark.ros
+
 
 def streamed_topics(path: Path) -> list[str]:
     """Topics of the messages a streaming reader finds in a file still being written."""

@@ -22,6 +22,8 @@ from rotor_bearing_sim.nodes import parameters
 from rotor_bearing_sim.nodes.runtime import plain_text
 from rotor_bearing_sim.schema import ParamSpec
 
+pytestmark = pytest.mark.ros
+
 BIN = Path(sys.executable).parent
 WAIT_S = 20.0
 NODES = ("spindle_sim", "mcap_recorder", "mcap_player")

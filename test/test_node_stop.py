@@ -21,6 +21,8 @@ from rotor_bearing_sim.nodes import qos
 from rotor_bearing_sim.recording.ros2_mcap import INFINITE_NS, Qos
 from rotor_bearing_sim.recording.writer import Recording
 
+pytestmark = pytest.mark.ros
+
 WAIT_S = 20.0
 HARD_LIMIT_S = 5.0  # ros2 launch sends SIGKILL 5 s after SIGTERM
 #: a reliable subscriber that says "got" at its first message and never exits by itself

@@ -35,6 +35,7 @@ SPEEDS = [1000.0, 3000.0]
 STUDY = {
     "duration": 0.5,
     "signals": ["accelerometers", "bearing_loads", "stiffness"],
+    "analysis": "envelope",
     "seed": 5,
     "fixed": {"bearings.left.faults.outer_race.width": 1.0e-3},
     "vary": {"bearings.left.faults.outer_race.depth": DEPTHS, "speed_rpm": SPEEDS},
@@ -231,9 +232,18 @@ def test_resume_after_the_driver_is_killed_computes_only_the_missing(local_run, 
     assert all(np.array_equal(a[c]["accelerometers"], b[c]["accelerometers"]) for c in a)
 
 
-def _driver(tmp_path: Path, out: Path) -> subprocess.Popen:
-    """spindle_dataset on the small study, one worker, stderr piped (text)."""
-    return subprocess.Popen([str(BIN / "spindle_dataset"), str(write_study(tmp_path)), "--out",
+#: starts a command with SIGINT's disposition given: ``default``, or ``ignored`` as a
+#: non-interactive shell starts a background job (``cmd &`` in a script, CI runners)
+_WITH_SIGINT = ("import os, signal, sys; signal.signal(signal.SIGINT, signal.SIG_IGN if "
+                "sys.argv[1] == 'ignored' else signal.SIG_DFL); "
+                "os.execv(sys.argv[2], sys.argv[2:])")
+
+
+def _driver(tmp_path: Path, out: Path, sigint: str = "default") -> subprocess.Popen:
+    """spindle_dataset on the small study, one worker, stderr piped (text), started with
+    SIGINT ``default`` or ``ignored``."""
+    return subprocess.Popen([sys.executable, "-c", _WITH_SIGINT, sigint,
+                             str(BIN / "spindle_dataset"), str(write_study(tmp_path)), "--out",
                              str(out), "--workers", "1"], stderr=subprocess.PIPE, text=True)
 
 
@@ -270,9 +280,12 @@ def test_resume_reports_what_was_done_before(local_run, capsys):
     assert "0 computed (0 ok, 0 failed), 8 done before, 0 missing" in capsys.readouterr().out
 
 
-def test_sigint_stops_keeping_the_finished_cases(tmp_path):
+@pytest.mark.parametrize("sigint", ["default", "ignored"])
+def test_sigint_stops_keeping_the_finished_cases(tmp_path, sigint):
+    """Ctrl-C after the first case: exit 130, the finished cases in the manifest, nothing half
+    written, the workers gone; also when the study was started with SIGINT ignored."""
     out = tmp_path / "out"
-    proc = _driver(tmp_path, out)
+    proc = _driver(tmp_path, out, sigint)
     try:
         _first_case_done(out)
         workers = [p.pid for p in psutil.Process(proc.pid).children(recursive=True)]
@@ -292,7 +305,9 @@ def test_sigint_stops_keeping_the_finished_cases(tmp_path):
 def test_a_diverging_case_is_recorded_and_mcap_cases_replay(tmp_path):
     """Two cases, MCAP files: the one with a tiny divergence bound fails with its reason, the
     other is a recording that the log reader takes (the simulator's arrays, the
-    configuration) and that mcap_player replays to the end."""
+    configuration) and that mcap_player replays to the end. The default analysis records each
+    accelerometer's RMS, peak, crest factor and kurtosis (their definitions, computed here
+    from the recording) and nothing of the envelope analysis."""
     from rotor_bearing_sim.logs import McapLog
 
     doc = {"duration": 0.3, "signals": ["accelerometers", "pose"],
@@ -315,6 +330,17 @@ def test_a_diverging_case_is_recorded_and_mcap_cases_replay(tmp_path):
     assert np.array_equal(acc.data, np.column_stack([s.t, s.accelerometers]))
     assert np.array_equal(log.array("mass_center/pose").data, np.column_stack([s.t, s.q]))
     assert log.configs()[0][1] == cases[0].config
+    ok = records[cases[0].id]
+    for i, name in enumerate(sim.accelerometer_names):
+        x = acc.data[:, 1 + i]
+        rms, peak = np.sqrt(np.mean(x ** 2)), np.max(np.abs(x))
+        d = x - x.mean()
+        assert ok[f"{name}.rms"] == pytest.approx(rms, rel=1e-12)
+        assert ok[f"{name}.peak"] == pytest.approx(peak, rel=1e-12)
+        assert ok[f"{name}.crest"] == pytest.approx(peak / rms, rel=1e-12)
+        assert ok[f"{name}.kurtosis"] == pytest.approx(np.mean(d ** 4) / np.mean(d ** 2) ** 2,
+                                                       rel=1e-9)
+        assert f"{name}.status" not in ok and f"{name}.bpfo_db" not in ok
     play = subprocess.run([str(BIN / "mcap_player"), "--ros-args", "-p", f"input:={path}",
                            "-p", "rate:=10.0"], capture_output=True, text=True, timeout=120)
     assert play.returncode == 0, play.stderr
@@ -341,6 +367,7 @@ BAD_STUDIES = [
     ({"duration": -1.0}, "duration = -1.0"),
     ({"duration": 0.5, "colour": "red"}, "colour: unknown key"),
     ({"duration": 0.5, "signals": ["accelerometers", "sound"]}, "signals[1] = 'sound'"),
+    ({"duration": 0.5, "analysis": "kurtogram"}, "analysis = 'kurtogram'"),
     ({"duration": 0.5, "fixed": {"speed_rmp": 3.0}}, "fixed.speed_rmp: unknown parameter"),
     ({"duration": 0.5, "vary": {"speed_rpm": [1000.0, -5.0]}}, "vary.speed_rpm[1]"),
     ({"duration": 0.5, "vary": {"speed_rpm": 1000.0}}, "vary.speed_rpm = 1000.0"),

@@ -21,6 +21,8 @@ from std_msgs.msg import Float64MultiArray, String
 
 from rotor_bearing_sim import interface
 
+pytestmark = [pytest.mark.ros, pytest.mark.slow]
+
 WINDOW_S, UPDATE_S = 2.0, 1.0
 #: the issue's latency, and what DDS delivery and a shared machine's scheduling add to it
 LATENCY_S, SLACK_S = WINDOW_S + 2 * UPDATE_S, 1.5

@@ -27,6 +27,8 @@ from test_spindle_monitor import (
     naming,
 )
 
+pytestmark = [pytest.mark.ros, pytest.mark.slow]
+
 
 @pytest.fixture(scope="module")
 def twin(tmp_path_factory):

@@ -58,6 +58,8 @@ from rotor_bearing_sim.model.dynamics import Simulator  # noqa: E402
 from rotor_bearing_sim.nodes import stop_request  # noqa: E402
 from rotor_bearing_sim.nodes.spindle_sim import SpindleSimNode  # noqa: E402
 
+pytestmark = pytest.mark.ros
+
 FS = 25600.0  # default sample rate, samples/s
 DEPTH = "bearings.left.faults.outer_race.depth"
 ARRAY_TOPICS = (*topics.SAMPLE_TOPICS, *topics.MATRIX_TOPICS)

@@ -6,6 +6,8 @@ base: grinding_spindle          # a parameters file (relative to this file) or a
 duration: 2.0                   # s recorded per case
 settle: 0.2                     # s simulated first and discarded (start-up transient)
 signals: [accelerometers, bearing_loads]
+analysis: indicators            # per accelerometer: RMS, peak, crest, kurtosis (or envelope:
+                                # also the monitor's fault levels and status, ~2× the simulation)
 seed: 1                         # each case's faults.seed is drawn from it and the case index
 fixed:
   bearings.left.faults.cage_slip: 0.01

@@ -20,6 +20,7 @@ from typing import Callable, Sequence
 import numpy as np
 
 from ..config import ConfigError, SpindleConfig, load_config, shipped_config, shipped_names
+from ..nodes.stop_request import SIGNALS as STOP_SIGNALS
 
 EXIT_FAILURE = 1
 EXIT_USAGE = 2
@@ -199,12 +200,17 @@ def run(prog: str, body: Callable[[], int | None], errors: Sequence[type] = (),
     equilibrium) one line and exit code 1. Ctrl-C exits 130, SIGTERM 143 (the usual 128 + the
     signal number), a closed pipe 0, all without a traceback."""
     main_thread = threading.current_thread() is threading.main_thread()
-    previous = {}
+    previous, mask = {}, None
     if main_thread:
         _received.clear()
         previous = {signal.SIGTERM: signal.signal(signal.SIGTERM, _terminate)}
-        if signal.getsignal(signal.SIGINT) is signal.default_int_handler:
+        # Python's own handler, or none: SIGINT ignored from the start, as a non-interactive
+        # shell starts a background job (`cmd &` in a script, CI runners), would let Ctrl-C
+        # pass unnoticed; the nodes stop on it too. A caller's own handler is kept.
+        if signal.getsignal(signal.SIGINT) in (signal.default_int_handler, signal.SIG_IGN,
+                                               signal.SIG_DFL):
             previous[signal.SIGINT] = signal.signal(signal.SIGINT, _interrupt)
+        mask = signal.pthread_sigmask(signal.SIG_UNBLOCK, STOP_SIGNALS)  # blocked by a parent
     try:
         code = body() or 0
         check_signals()  # a stop request swallowed on the way: the run was still interrupted
@@ -225,3 +231,5 @@ def run(prog: str, body: Callable[[], int | None], errors: Sequence[type] = (),
     finally:
         for signum, handler in previous.items():
             signal.signal(signum, handler)
+        if mask is not None:
+            signal.pthread_sigmask(signal.SIG_SETMASK, mask)

@@ -87,8 +87,8 @@ def build(study: Study, cases: Sequence[Case], out: str, fmt: str = "hdf5", work
     done = prepare(out, study, fmt, resume)
     ids = {c.id for c in cases}
     records = {k: v for k, v in done.items() if k in ids}
-    todo = [Task(c, study.signals, study.duration, study.settle, out, fmt) for c in cases
-            if c.id not in records]
+    todo = [Task(c, study.signals, study.duration, study.settle, out, fmt, study.analysis)
+            for c in cases if c.id not in records]
     summary = Summary(len(cases), len(records))
     bar = (progress or (lambda total, before: Progress(prog, total, before)))(len(cases),
                                                                              len(records))

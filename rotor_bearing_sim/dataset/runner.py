@@ -1,8 +1,8 @@
 """Running one case, in whichever process a scheduler gives it: the simulation
-(``Simulator(config).run``), the monitor library's analysis of every accelerometer, the case
-file and its record. Everything a case computes comes from its configuration (its
-``faults.seed`` included), never from the worker's state, so its arrays are the same on any
-worker."""
+(``Simulator(config).run``), the study's analysis of every accelerometer (its time-domain
+indicators, or the monitor library's whole analysis), the case file and its record.
+Everything a case computes comes from its configuration (its ``faults.seed`` included), never
+from the worker's state, so its arrays are the same on any worker."""
 from __future__ import annotations
 
 import math
@@ -17,16 +17,20 @@ from .. import interface
 from ..config import to_yaml
 from ..model import EquilibriumError
 from ..model.dynamics import DivergenceError, Samples, Simulator
-from ..monitoring import FAULTS, FaultFrequencies, analyse
+from ..monitoring import FAULTS, FaultFrequencies, analyse, indicators
 from . import store
 from .cases import Case, labels
 from .mcap_case import write_mcap
 
 #: simulated seconds per Simulator.run call (bounds the batch's temporary arrays)
 BATCH_S = 1.0
-#: the indicators of each accelerometer in the manifest, ``<sensor>.<name>``
-INDICATORS = ("rms", "peak", "crest", "kurtosis", "band_rms", "band_kurtosis", "band_lo_hz",
-              "band_hi_hz", *(f"{k}_db" for k in FAULTS), "status")
+#: the indicators of each accelerometer in the manifest, ``<sensor>.<name>``, per analysis of
+#: :data:`.study.ANALYSES`
+INDICATORS = {
+    "indicators": ("rms", "peak", "crest", "kurtosis"),
+    "envelope": ("rms", "peak", "crest", "kurtosis", "band_rms", "band_kurtosis", "band_lo_hz",
+                 "band_hi_hz", *(f"{k}_db" for k in FAULTS), "status"),
+}
 
 
 @dataclass(frozen=True)
@@ -80,7 +84,7 @@ def column_units(name: str, columns: list[str]) -> list[str]:
 @dataclass(frozen=True)
 class Task:
     """What a worker needs to run a case: the case, the study's recorded ``signals``,
-    ``duration`` and ``settle`` (s), the output directory and format."""
+    ``duration`` and ``settle`` (s), the output directory and format, the ``analysis``."""
 
     case: Case
     signals: tuple[str, ...]
@@ -88,6 +92,7 @@ class Task:
     settle: float
     out: str
     format: str
+    analysis: str
 
 
 def _simulate(sim: Simulator, n: int, signals: tuple[str, ...], every: int
@@ -115,33 +120,45 @@ def _simulate(sim: Simulator, n: int, signals: tuple[str, ...], every: int
     return t, values, np.concatenate(matrix_t) if every else np.empty(0), acc
 
 
-def _indicators(sim: Simulator, acc: np.ndarray,
+def _indicators(sim: Simulator, acc: np.ndarray, analysis: str,
                 frequencies: dict[str, dict[str, float]]) -> dict[str, Any]:
-    """``<sensor>.<indicator>`` of :data:`INDICATORS` for the accelerometers' readings ``acc``
-    (N × n_s) and the bearings' characteristic ``frequencies`` at the operating contact angle
-    (NaN where the analysis cannot run, e.g. at speed 0 or with too few samples:
-    ``analysis_error`` says why)."""
+    """``<sensor>.<indicator>`` of ``INDICATORS[analysis]`` for the accelerometers' readings
+    ``acc`` (N × n_s): the raw signal's indicators, and with ``envelope`` the monitor's analysis
+    at the bearings' characteristic ``frequencies`` (operating contact angle). NaN where the
+    analysis cannot run (e.g. at speed 0 or with too few samples: ``analysis_error`` says
+    why)."""
     out: dict[str, Any] = {}
     errors = []
     for i, a in enumerate(sim.accelerometers):
-        row: dict[str, Any] = dict.fromkeys(INDICATORS, math.nan)
-        row["status"] = ""
+        row: dict[str, Any] = dict.fromkeys(INDICATORS[analysis], math.nan)
         try:
-            freqs = FaultFrequencies(**{k: v for k, v in frequencies[a.bearing].items()
-                                        if k != "contact_angle_deg"})
-            result = analyse(acc[:, i], sim.sample_rate, freqs)
+            if analysis == "indicators":
+                raw = indicators(acc[:, i])
+            else:
+                row["status"] = ""
+                freqs = FaultFrequencies(**{k: v for k, v in frequencies[a.bearing].items()
+                                            if k != "contact_angle_deg"})
+                result = analyse(acc[:, i], sim.sample_rate, freqs)
+                raw, band = result.raw, result.band_passed
+                row.update(band_rms=band.rms, band_kurtosis=band.kurtosis,
+                           band_lo_hz=result.band_hz[0], band_hi_hz=result.band_hz[1],
+                           status=result.assessment.status,
+                           **{f"{k}_db": level.level_db for k, level in result.levels.items()})
+            row.update(rms=raw.rms, peak=raw.peak, crest=raw.crest, kurtosis=raw.kurtosis)
         except ValueError as e:
             errors.append(f"{a.name}: {e}")
-        else:
-            raw, band = result.raw, result.band_passed
-            row.update(rms=raw.rms, peak=raw.peak, crest=raw.crest, kurtosis=raw.kurtosis,
-                       band_rms=band.rms, band_kurtosis=band.kurtosis,
-                       band_lo_hz=result.band_hz[0], band_hi_hz=result.band_hz[1],
-                       status=result.assessment.status,
-                       **{f"{k}_db": level.level_db for k, level in result.levels.items()})
         out.update({f"{a.name}.{k}": v for k, v in row.items()})
     out["analysis_error"] = "; ".join(errors)
     return out
+
+
+def warm(task: Task) -> None:
+    """Load (or compile) the stepping loop ``task``'s case takes, without running the case."""
+    Simulator(task.case.config).run(0, _matrices_every(task))
+
+
+def _matrices_every(task: Task) -> int:
+    return task.case.config.twin.stiffness_decimation if "stiffness" in task.signals else 0
 
 
 def compute(task: Task) -> dict[str, Any]:
@@ -155,7 +172,7 @@ def compute(task: Task) -> dict[str, Any]:
     timings = dict.fromkeys(("setup_s", "simulate_s", "analyse_s", "write_s"), 0.0)
     try:
         sim = Simulator(cfg)
-        every = cfg.twin.stiffness_decimation if "stiffness" in task.signals else 0
+        every = _matrices_every(task)
         sim.run(0, every)  # compiles the integrator or loads it from the cache
         timings["setup_s"] = time.perf_counter() - start
         fs = sim.sample_rate
@@ -173,7 +190,7 @@ def compute(task: Task) -> dict[str, Any]:
         return record
     mark = time.perf_counter()
     frequencies = sim.rotor.operating_frequencies(sim.speed_rpm)
-    record.update(_indicators(sim, acc, frequencies))
+    record.update(_indicators(sim, acc, task.analysis, frequencies))
     timings["analyse_s"] = time.perf_counter() - mark
     mark = time.perf_counter()
     path = store.case_file(task.out, case.id, task.format)

@@ -4,6 +4,7 @@ is still running: the finished cases stay written, a case cut short leaves only 
 file that the next run removes."""
 from __future__ import annotations
 
+import itertools
 import os
 import signal
 import threading
@@ -13,7 +14,9 @@ from concurrent.futures.process import BrokenProcessPool
 from multiprocessing import get_context
 from typing import Any, Generator, Sequence
 
-from .runner import Task, compute
+from ..nodes.stop_request import SIGNALS as STOP_SIGNALS
+from .cases import labels
+from .runner import Task, compute, warm
 
 #: how often a pool worker checks that the study's process is still there, s
 PARENT_CHECK_S = 1.0
@@ -36,21 +39,47 @@ def _watch_parent(parent: int) -> None:
             os._exit(1)
 
 
-def _start_worker(parent: int) -> None:
-    """A pool worker ignores Ctrl-C (the study's process stops it) and ends when the study's
-    process is gone."""
+def _start_worker(parent: int, kernels: Sequence[Task]) -> None:
+    """A pool worker ignores Ctrl-C (the study's process stops it; the worker was started with
+    SIGINT and SIGTERM blocked, so that one sent to the process group while it started up
+    cannot kill it), ends when the study's process is gone, and loads the stepping loops of
+    ``kernels`` before its first case."""
     signal.signal(signal.SIGINT, signal.SIG_IGN)
+    signal.pthread_sigmask(signal.SIG_UNBLOCK, STOP_SIGNALS)
     threading.Thread(target=_watch_parent, args=(parent,), daemon=True).start()
+    for task in kernels:
+        warm(task)
+
+
+def _kernel_choices(tasks: Sequence[Task]) -> list[Task]:
+    """One task per stepping loop the ``tasks`` take (by contact model, fault kind and
+    matrices): what a worker loads before its first case."""
+    chosen: dict[tuple, Task] = {}
+    for task in tasks:
+        cfg = task.case.config
+        key = (cfg.model.contact_model, labels(cfg)["fault"], "stiffness" in task.signals)
+        chosen.setdefault(key, task)
+    return list(chosen.values())
 
 
 def local_pool(tasks: Sequence[Task], workers: int) -> Generator[dict[str, Any], None, None]:
-    """Run ``tasks`` on ``workers`` local processes (started afresh: spawn), with at most two
-    cases per worker queued (the next one is there when a worker finishes)."""
+    """Run ``tasks`` on ``workers`` local processes (started afresh: spawn, all at once, each
+    loading the compiled stepping loops before its first case), with at most two cases per
+    worker queued (the next one is there when a worker finishes)."""
     pool = ProcessPoolExecutor(workers, mp_context=get_context("spawn"),
-                               initializer=_start_worker, initargs=(os.getpid(),))
+                               initializer=_start_worker,
+                               initargs=(os.getpid(), _kernel_choices(tasks)))
     pending = iter(tasks)
     running: dict[Future[dict[str, Any]], Task] = {}
     try:
+        # the workers start on the first submissions, with the stop signals blocked: one
+        # arriving meanwhile waits (and is delivered here when unblocked), not lost
+        signal.pthread_sigmask(signal.SIG_BLOCK, STOP_SIGNALS)
+        try:
+            for task in itertools.islice(pending, 2 * workers):
+                running[pool.submit(compute, task)] = task
+        finally:
+            signal.pthread_sigmask(signal.SIG_UNBLOCK, STOP_SIGNALS)
         while True:
             while len(running) < 2 * workers:
                 task = next(pending, None)

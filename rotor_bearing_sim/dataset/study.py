@@ -5,6 +5,10 @@
 - ``duration`` (s, recorded per case), ``settle`` (s simulated and discarded before, default 0),
 - ``sample_rate`` (Hz, optional: ``simulation.sample_rate``),
 - ``signals``: a list of :data:`SIGNALS` (default ``[accelerometers]``),
+- ``analysis``: what the manifest holds of each accelerometer, one of :data:`ANALYSES`:
+  ``indicators`` (default: RMS, peak, crest factor, kurtosis; cheap beside the simulation) or
+  ``envelope`` (also the condition monitor's whole analysis: the kurtogram's band, the fault
+  levels in the squared envelope spectrum and the status; about twice the simulation's time),
 - ``fixed``: parameter name → value, applied to every case,
 - ``vary``: parameter name → list of values; the lists form a grid,
 - ``random``: ``count``, ``seed``, ``ranges`` (parameter name → [low, high]): ``count`` draws,
@@ -33,8 +37,10 @@ from ..schema import load_params_document
 
 #: the signals a case can record (each a sample array of the twin's topic contract)
 SIGNALS = ("accelerometers", "pose", "acceleration", "bearing_loads", "stiffness")
-KEYS = ("base", "duration", "settle", "sample_rate", "signals", "fixed", "vary", "random",
-        "seed")
+#: the analyses of the accelerometers a study can choose (the first is the default)
+ANALYSES = ("indicators", "envelope")
+KEYS = ("base", "duration", "settle", "sample_rate", "signals", "analysis", "fixed", "vary",
+        "random", "seed")
 RANDOM_KEYS = ("count", "seed", "ranges")
 #: the most cases one study may expand to
 MAX_CASES = 1_000_000
@@ -71,6 +77,7 @@ class Study:
     vary: dict[str, tuple[Any, ...]] = field(default_factory=dict)
     random: RandomDraws = field(default_factory=RandomDraws)
     seed: int = 0
+    analysis: str = ANALYSES[0]
 
     def canonical(self) -> dict[str, Any]:
         """The study as plain data (what decides its cases), for comparing two studies."""
@@ -179,6 +186,9 @@ def parse_study(doc: Any, where: str, folder: str = ".") -> Study:
             raise StudyError(f"{where}: signals[{i}] = {s!r}: must be one of {', '.join(SIGNALS)}")
     if len(set(signals)) != len(signals):
         raise StudyError(f"{where}: signals = {signals!r}: a signal is listed twice")
+    analysis = doc.get("analysis", ANALYSES[0])
+    if analysis not in ANALYSES:
+        raise StudyError(f"{where}: analysis = {analysis!r}: must be one of {', '.join(ANALYSES)}")
     names = base.get("bearings.names", ["left", "right"])
     check = _Checker(where, list(names) if isinstance(names, list) else [])
     fixed = {name: check(f"fixed.{name}", name, v)
@@ -205,7 +215,7 @@ def parse_study(doc: Any, where: str, folder: str = ".") -> Study:
             raise StudyError(f"{where}: random.ranges.{name}: also in vary")
     seed = _integer(f"{where}: seed", doc.get("seed", 0), 0, 2 ** 63 - 1)
     study = Study(duration, tuple(signals), settle, base_file, dict(base), fixed, vary, draws,
-                  seed)
+                  seed, analysis)
     n = case_count(study)
     if n > MAX_CASES:
         raise StudyError(f"{where}: vary, random.count: {n} cases, more than {MAX_CASES}")
