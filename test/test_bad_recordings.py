@@ -184,6 +184,7 @@ def player(path: Path) -> subprocess.CompletedProcess:
                           env=os.environ.copy(), timeout=60)
 
 
+@pytest.mark.ros
 def test_mcap_player_refuses_a_corrupt_chunk_in_one_line(recording, tmp_path):
     bad = tmp_path / "bad.mcap"
     offset = corrupt(recording, bad)
@@ -194,6 +195,7 @@ def test_mcap_player_refuses_a_corrupt_chunk_in_one_line(recording, tmp_path):
     assert f"{bad}: corrupt chunk 3 at byte {offset}: " in line
 
 
+@pytest.mark.ros
 def test_mcap_player_plays_a_cut_file_and_warns(recording, tmp_path):
     half = tmp_path / "half.mcap"
     expected = cut(recording, half)

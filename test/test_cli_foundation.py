@@ -1,6 +1,9 @@
 """The installed command-line tools, run as a user runs them (console scripts in a subprocess):
 normative JSON keys, readable tables, exit code 2 with one line naming the bad argument or
 parameter and 1 for a run-time failure, never a traceback; spindle_demo stopped by a signal."""
+import contextlib
+import importlib
+import io
 import json
 import os
 import signal
@@ -23,11 +26,17 @@ BIN = Path(sys.executable).parent
 CONFIG = REPO / "config"
 
 
-def cli(name, *args):
-    exe = BIN / name
-    assert exe.exists(), f"console script {exe} missing: pip install -e . first"
-    return subprocess.run([str(exe), *map(str, args)], capture_output=True, text=True,
-                          cwd=REPO, timeout=300)
+def cli(name, *args) -> subprocess.CompletedProcess:
+    """The tool ``name``'s ``main`` in this process, from the repository (the console scripts'
+    own exit statuses are proven by test_bad_inputs.py): its status, stdout and stderr."""
+    main = importlib.import_module(f"rotor_bearing_sim.cli.{name}").main
+    out, err = io.StringIO(), io.StringIO()
+    with contextlib.chdir(REPO), contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
+        try:
+            code = main([str(a) for a in args])
+        except SystemExit as e:  # argparse's --help
+            code = e.code if isinstance(e.code, int) else 1
+    return subprocess.CompletedProcess([name, *args], code, out.getvalue(), err.getvalue())
 
 
 def test_spindle_modes_json():
@@ -201,6 +210,8 @@ def _alive(pid: int) -> bool:
 
 
 @pytest.mark.parametrize("sig", [signal.SIGTERM, signal.SIGINT])
+@pytest.mark.ros
+@pytest.mark.slow
 def test_spindle_demo_stops_its_nodes_on_a_signal(sig, tmp_path):
     """SIGINT / SIGTERM while the nodes run: both nodes stop, the temporary parameters file is
     removed, the log recorded so far stays readable, exit 0."""
@@ -241,6 +252,7 @@ def test_spindle_demo_stops_its_nodes_on_a_signal(sig, tmp_path):
         assert make_reader(f).get_summary().statistics.message_count > 0
 
 
+@pytest.mark.slow
 def test_spindle_simulate_stopped_by_sigterm_leaves_no_partial_file(tmp_path):
     """SIGTERM mid-run: exit 143 (128 + 15), no traceback, no half-written output."""
     out = tmp_path / "run.npz"

@@ -96,6 +96,7 @@ print(json.dumps({stat: {k: n for k, f in kernels.items()
 """
 
 
+@pytest.mark.slow
 def test_a_warm_cache_compiles_nothing(tmp_path):
     """A second process finds every kernel it runs in numba's cache (a warm start of ~0.2 s).
     A cached entry taking a function argument missed every time, added a cache entry per

@@ -68,6 +68,7 @@ def received(probe, topic) -> list[bytes]:
     return [data for _m, data, *_ in probe.received[topic]]
 
 
+@pytest.mark.realtime
 def test_replays_every_message_with_the_recorded_timing(probe, nodes, tmp_path):
     path = tmp_path / "rec.mcap"
     written = make_recording(path)

@@ -114,6 +114,7 @@ def test_the_shipped_example_study_is_found_by_name():
         study_file("no_such_study")
 
 
+@pytest.mark.slow
 def test_local_pool_and_dask_cluster_give_identical_arrays(local_run, tmp_path):
     from distributed import LocalCluster
 
@@ -132,6 +133,7 @@ def test_local_pool_and_dask_cluster_give_identical_arrays(local_run, tmp_path):
             assert np.array_equal(a[case][name], b[case][name]), (case, name)
 
 
+@pytest.mark.slow
 def test_case_files_hold_the_simulation_with_units_and_configuration(local_run):
     """Each file is what the case's simulator gives (run here, in this process), compressed
     to at most 1.2 × the raw bytes, with column names, units and the whole configuration."""
@@ -164,6 +166,7 @@ def test_case_files_hold_the_simulation_with_units_and_configuration(local_run):
     assert os.path.getsize(path) <= 1.2 * raw
 
 
+@pytest.mark.slow
 def test_manifest_has_labels_parameters_and_indicators(local_run):
     table = pq.read_table(local_run / store.MANIFEST)
     assert table.num_rows == 8
@@ -200,6 +203,7 @@ def _case_mtimes(out: Path) -> dict[str, int]:
     return {p.name: p.stat().st_mtime_ns for p in (out / store.CASES).iterdir()}
 
 
+@pytest.mark.slow
 def test_resume_after_the_driver_is_killed_computes_only_the_missing(local_run, tmp_path):
     out = tmp_path / "out"
     proc = subprocess.Popen([str(BIN / "spindle_dataset"), str(write_study(tmp_path)), "--out",
@@ -252,6 +256,7 @@ def _first_case_done(out: Path) -> None:
                "the first finished case")
 
 
+@pytest.mark.slow
 def test_a_killed_worker_stops_the_study_and_resume_finishes_it(tmp_path):
     out = tmp_path / "out"
     proc = _driver(tmp_path, out)
@@ -273,6 +278,7 @@ def test_a_killed_worker_stops_the_study_and_resume_finishes_it(tmp_path):
     assert pq.read_table(out / store.MANIFEST).num_rows == 8
 
 
+@pytest.mark.slow
 def test_resume_reports_what_was_done_before(local_run, capsys):
     folder = local_run.parent
     assert spindle_dataset.main([str(folder / "study.yaml"), "--out", str(local_run),
@@ -281,6 +287,7 @@ def test_resume_reports_what_was_done_before(local_run, capsys):
 
 
 @pytest.mark.parametrize("sigint", ["default", "ignored"])
+@pytest.mark.slow
 def test_sigint_stops_keeping_the_finished_cases(tmp_path, sigint):
     """Ctrl-C after the first case: exit 130, the finished cases in the manifest, nothing half
     written, the workers gone; also when the study was started with SIGINT ignored."""
@@ -302,6 +309,8 @@ def test_sigint_stops_keeping_the_finished_cases(tmp_path, sigint):
     assert not list((out / store.CASES).glob(f".*{store.PARTIAL}"))
 
 
+@pytest.mark.ros
+@pytest.mark.slow
 def test_a_diverging_case_is_recorded_and_mcap_cases_replay(tmp_path):
     """Two cases, MCAP files: the one with a tiny divergence bound fails with its reason, the
     other is a recording that the log reader takes (the simulator's arrays, the
@@ -401,6 +410,7 @@ def test_a_bad_study_is_one_line_naming_the_field(doc, field):
         message
 
 
+@pytest.mark.slow
 def test_a_bad_study_file_exits_2_before_any_case_runs(tmp_path):
     bad = write_study(tmp_path, {**STUDY, "vary": {"speed_rpm": [1000.0, "fast"]}})
     res = subprocess.run([str(BIN / "spindle_dataset"), str(bad), "--out",
@@ -410,6 +420,7 @@ def test_a_bad_study_file_exits_2_before_any_case_runs(tmp_path):
     assert not (tmp_path / "out").exists()
 
 
+@pytest.mark.slow
 def test_a_study_json_of_another_study_refuses_resume(local_run, tmp_path):
     other = write_study(tmp_path, {**STUDY, "duration": 0.25})
     assert spindle_dataset.main([str(other), "--out", str(local_run), "--resume"]) == 2

@@ -560,6 +560,7 @@ def test_pause_reset_and_recovery_from_divergence():
 
 
 # --- console script ---------------------------------------------------------------------------
+@pytest.mark.realtime
 def test_rows_follow_the_sample_rate_in_real_time(procs):
     """At real-time factor 1, the rows published over 10 s of wall time come at the sample
     rate (a line through rows received against receive time: within 1 %), and their total
