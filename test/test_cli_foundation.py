@@ -26,12 +26,12 @@ BIN = Path(sys.executable).parent
 CONFIG = REPO / "config"
 
 
-def cli(name, *args) -> subprocess.CompletedProcess:
-    """The tool ``name``'s ``main`` in this process, from the repository (the console scripts'
-    own exit statuses are proven by test_bad_inputs.py): its status, stdout and stderr."""
+def cli(name, *args, cwd=REPO) -> subprocess.CompletedProcess:
+    """The tool ``name``'s ``main`` in this process, from ``cwd`` (the console scripts' own
+    exit statuses are proven by test_bad_inputs.py): its status, stdout and stderr."""
     main = importlib.import_module(f"rotor_bearing_sim.cli.{name}").main
     out, err = io.StringIO(), io.StringIO()
-    with contextlib.chdir(REPO), contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
+    with contextlib.chdir(cwd), contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
         try:
             code = main([str(a) for a in args])
         except SystemExit as e:  # argparse's --help
@@ -182,9 +182,8 @@ def test_negative_numbers_in_scientific_notation_are_values():
 def test_config_names_a_shipped_configuration(config, tmp_path):
     """--config takes a shipped configuration's name when no such file is in the working
     directory; the name lists in --help."""
-    res = subprocess.run([str(BIN / "spindle_modes"), "--config", config, "--json",
-                          "--operating-point", "zero"], capture_output=True, text=True,
-                         cwd=tmp_path, timeout=300)
+    res = cli("spindle_modes", "--config", config, "--json", "--operating-point", "zero",
+              cwd=tmp_path)
     assert res.returncode == 0, res.stderr
     default = json.loads(cli("spindle_modes", "--operating-point", "zero", "--json").stdout)
     assert json.loads(res.stdout)["modes"] == default["modes"]  # the file is the default
