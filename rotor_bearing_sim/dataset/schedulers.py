@@ -72,8 +72,8 @@ def local_pool(tasks: Sequence[Task], workers: int) -> Generator[dict[str, Any],
         # arriving meanwhile waits (and is delivered here when unblocked), not lost
         signal.pthread_sigmask(signal.SIG_BLOCK, STOP_SIGNALS)
         try:
-            for task in itertools.islice(pending, 2 * workers):
-                running[pool.submit(compute, task)] = task
+            for first in itertools.islice(pending, 2 * workers):
+                running[pool.submit(compute, first)] = first
         finally:
             signal.pthread_sigmask(signal.SIG_UNBLOCK, STOP_SIGNALS)
         while True:
