@@ -153,6 +153,7 @@ def test_bag_directory_with_its_last_split_file_cut(tmp_path):
 
 
 # --- spindle_fft -----------------------------------------------------------------------------
+@pytest.mark.slow
 def test_spindle_fft_refuses_a_corrupt_chunk_in_one_line(recording, tmp_path):
     bad = tmp_path / "bad.mcap"
     offset = corrupt(recording, bad)

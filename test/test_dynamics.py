@@ -142,6 +142,7 @@ def test_the_loop_compiled_for_race_spalls_gives_the_general_fault_kernels_run()
 
 
 @pytest.mark.parametrize("model", MODELS)
+@pytest.mark.slow
 def test_derivative_is_the_equation_of_motion(model):
     sim = simulator(*DAMPED, *UNBALANCED, *MODELS[model],
                     "rotor.static_force:=[10.0, 5.0, -3.0, 0.5, -0.2]",
@@ -401,6 +402,7 @@ def relative_difference(q, q_ref) -> np.ndarray:
     return np.abs(q - q_ref).max(axis=0) / np.abs(q_ref).max(axis=0)
 
 
+@pytest.mark.slow
 def test_quasi_linear_is_the_linearisation_of_the_nonlinear_model():
     """K^cg(q) q + D^cg(q) q̇ differs from the ball forces at second order in the motion: the
     relative difference is ~ x/(4 δ_p) (δ_p ≈ 1.9 µm, the preload deformation) and halves
@@ -451,6 +453,7 @@ def cli(name, *args, cwd=REPO):
                           timeout=600)
 
 
+@pytest.mark.slow
 def test_spindle_simulate_writes_the_npz_and_a_json_summary(tmp_path):
     out = tmp_path / "run.npz"
     res = cli("spindle_simulate", "--duration", 0.05, "--sample-rate", 12800,
@@ -476,6 +479,7 @@ def test_spindle_simulate_writes_the_npz_and_a_json_summary(tmp_path):
     np.testing.assert_allclose(data["q"], sim.run(n).q, rtol=0, atol=1e-18)
 
 
+@pytest.mark.slow
 def test_spindle_simulate_text_summary_and_exact_output_name(tmp_path):
     res = cli("spindle_simulate", "--duration", 0.01, "--output", "plain", cwd=tmp_path)
     assert res.returncode == 0, res.stderr
@@ -486,6 +490,7 @@ def test_spindle_simulate_text_summary_and_exact_output_name(tmp_path):
         "q", "qd", "qdd", "t"]
 
 
+@pytest.mark.slow
 def test_spindle_simulate_divergence_is_one_line_and_exit_1(tmp_path):
     out = tmp_path / "run.npz"
     res = cli("spindle_simulate", "--duration", 0.01, "--output", out,
@@ -510,6 +515,7 @@ def test_spindle_simulate_divergence_is_one_line_and_exit_1(tmp_path):
     (["--duration", "1", "-p", "simulation.steps_per_sample:=0"], "simulation.steps_per_sample"),
     (["--duration", "1", "--config", "missing.yaml"], "missing.yaml"),
 ])
+@pytest.mark.slow
 def test_spindle_simulate_bad_input_gives_one_line_and_exit_2(args, names):
     res = cli("spindle_simulate", *args)
     assert res.returncode == 2, res.stderr
@@ -518,6 +524,7 @@ def test_spindle_simulate_bad_input_gives_one_line_and_exit_2(args, names):
     assert names in lines[0] and res.stdout == ""
 
 
+@pytest.mark.slow
 def test_spindle_bench_json():
     res = cli("spindle_bench", "--json", "--duration", 0.02, "--repeat", 2, "--no-cold-start")
     assert res.returncode == 0, res.stderr

@@ -128,6 +128,7 @@ def test_ball_spall_gives_twice_bsf_with_cage_sidebands():
     assert min(carrier.level_db, lower.level_db, upper.level_db) >= 6.0, bands[:3]
 
 
+@pytest.mark.slow
 def test_healthy_bearings_show_no_fault_band_and_gaussian_kurtosis():
     """20 seeds (slip and noise): a fault band ≥ 6 dB in at most one; kurtosis 3 ± 0.5."""
     hits = 0
@@ -141,6 +142,7 @@ def test_healthy_bearings_show_no_fault_band_and_gaussian_kurtosis():
     assert hits <= 1
 
 
+@pytest.mark.slow
 def test_bpfo_line_converges_with_the_step():
     """The BPFO line of the envelope spectrum within 10 % of a run at 4× finer steps, at the
     default speed and at 10 000 rpm (the step resolves spall entry and exit and the

@@ -41,6 +41,7 @@ def ringing(times, fs, n, resonance, damping, amplitudes=1.0):
     return x
 
 
+@pytest.mark.slow
 def test_the_library_imports_neither_ros_nor_the_model():
     code = ("import sys, rotor_bearing_sim.monitoring; "
             "print(sorted(m for m in ('rclpy', 'numba', 'rotor_bearing_sim.model') "

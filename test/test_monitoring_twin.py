@@ -29,6 +29,7 @@ def test_healthy_twin_raises_no_warning(speed_rpm):
                                                       result.assessment.reason)
 
 
+@pytest.mark.slow
 def test_healthy_twin_with_slip_and_noise_over_20_seeds_warns_at_most_once():
     """The default spindle at 1000 rpm with gravity, 1 % cage slip and the housing
     accelerometers' noise, 2-s records (the monitor's window) of 20 seeds: every sensor

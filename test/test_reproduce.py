@@ -18,6 +18,7 @@ from rotor_bearing_sim.monitoring import FaultFrequencies
 from rotor_bearing_sim.reproduction import cases, fault_signatures, items, paper
 
 
+@pytest.mark.slow
 def test_the_library_imports_neither_ros_nor_matplotlib():
     code = ("import sys, rotor_bearing_sim.reproduction.items; "
             "print(sorted(m for m in ('rclpy', 'matplotlib') if m in sys.modules))")
@@ -224,6 +225,7 @@ def test_fig12_axial_frequency_under_the_cutting_force():
     assert modes.kinds[0] == "axial" and modes.frequencies_hz[0] == pytest.approx(case.f_axial)
 
 
+@pytest.mark.slow
 def test_fig7_unbalance_response_lines(tmp_path):
     """Fig 7 / Table 5: the SKF 6002 rotor's y spectrum has all nine Table 5 lines visible and
     f_s dominant; its amplitude is the report's known mismatch (the configuration Table 4
@@ -371,6 +373,7 @@ def test_spall_lowers_k22_at_bpfo(fault_report):
     assert k.spall.peak_to_valley > 10.0 * k.healthy.peak_to_valley
 
 
+@pytest.mark.slow
 def test_fault_section_writes_markdown_and_figure(fault_report, tmp_path, theory):
     sec = spindle_reproduce.write_faults(fault_report, str(tmp_path))
     assert sec.checks == fault_report.checks

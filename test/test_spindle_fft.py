@@ -268,6 +268,7 @@ def test_a_line_smeared_by_cage_slip_is_one_named_peak(tmp_path, capsys):
     assert [p["label"] for p in res["peaks"][:3]] == ["f_s", "7f_o", "f_o"]
 
 
+@pytest.mark.slow
 def test_plots(log, tmp_path, capsys):
     path, _, _ = log
     out = tmp_path / "pose.png"
@@ -311,6 +312,7 @@ def test_bad_arguments(log, tmp_path, capsys, argv, fragment):
     assert captured.out == ""
 
 
+@pytest.mark.slow
 def test_console_script_error_is_one_line(tmp_path):
     proc = subprocess.run([sys.executable, "-m", "rotor_bearing_sim.cli.spindle_fft",
                            str(tmp_path / "absent.mcap"), "--json"],
@@ -416,6 +418,7 @@ def test_logs_api(log):
         pose.column("q")
 
 
+@pytest.mark.slow
 def test_analysis_as_a_library(log, tmp_path):
     """log_analysis.analyse takes plain arguments (what spindle_demo calls) and returns the
     arrays, the named peaks and the orbit; plots.spectrum_png draws it."""
@@ -579,6 +582,7 @@ def test_envelope_frequencies_from_the_model_without_the_block(tmp_path, faulty,
             assert old["characteristic_frequencies_hz"][b][k] == pytest.approx(v, rel=1e-12)
 
 
+@pytest.mark.slow
 def test_envelope_text_and_plots(faulty, tmp_path, capsys):
     path, _, _ = faulty
     db, linear = tmp_path / "db.png", tmp_path / "linear.png"
@@ -591,6 +595,7 @@ def test_envelope_text_and_plots(faulty, tmp_path, capsys):
     assert not np.array_equal(_png_ok(db), _png_ok(linear))
 
 
+@pytest.mark.slow
 def test_db_amplitude_spectrum(log, tmp_path, capsys):
     path, _, _ = log
     out = tmp_path / "db.png"
