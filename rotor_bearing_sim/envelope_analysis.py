@@ -2,8 +2,10 @@
 column of a sample-array topic (default: every housing accelerometer) over a time window
 analysed by :func:`monitoring.analyse` with the default :class:`monitoring.Settings` (cepstral
 pre-whitening, the demodulation band given or chosen by the Fast Kurtogram, the squared envelope
-spectrum, the fault levels in dB above the local floor and the status), and each bearing's
-status that of its worst sensor. What ``spindle_fft --envelope`` prints and plots.
+spectrum, the fault levels in dB above the local floor and the status), each bearing's status
+that of its worst sensor, a fault likely transmitted from another bearing capped at WARN (the
+monitor's rule, :mod:`monitoring.transmission`). What ``spindle_fft --envelope`` prints and
+plots.
 
 The bearings' characteristic frequencies (at the operating contact angle α_p) come from the
 ``characteristic_frequencies`` block of the ``spindle_config`` recorded at the window's start,
@@ -24,9 +26,10 @@ from .interface import ACCELEROMETERS
 from .logs import ArraySeries, LogError, McapLog, config_at
 from .model import spectra
 from .monitoring import Analysis, Assessment, FaultFrequencies, Settings
+from .monitoring.transmission import capped, transmissions
 
 __all__ = ["BearingStatus", "EnvelopeReport", "SensorEnvelope", "analyse", "bearing_status",
-           "fault_frequencies"]
+           "bearing_statuses", "fault_frequencies"]
 
 #: the cage line (FTF, the lowest fault band) lies at least this many bins above 0 Hz
 RESOLVED_CAGE_BINS = 3.0
@@ -57,11 +60,13 @@ class SensorEnvelope:
 
 @dataclass(frozen=True)
 class BearingStatus:
-    """A bearing's status: the :class:`Assessment` of its worst ``sensor``."""
+    """A bearing's status: the :class:`Assessment` of its worst ``sensor``, capped at WARN if
+    the fault is likely ``transmitted_from`` another bearing (None: not)."""
 
     bearing: str
     sensor: str
     assessment: Assessment
+    transmitted_from: str | None = None
 
 
 def bearing_status(bearing: str, sensors: list[SensorEnvelope]) -> BearingStatus:
@@ -69,6 +74,20 @@ def bearing_status(bearing: str, sensors: list[SensorEnvelope]) -> BearingStatus
     worst = max(sensors, key=lambda s: (STATUSES.index(s.analysis.assessment.status),
                                         s.analysis.assessment.level_db))
     return BearingStatus(bearing, worst.column, worst.analysis.assessment)
+
+
+def bearing_statuses(sensors: list[SensorEnvelope], freqs: dict[str, FaultFrequencies]
+                     ) -> dict[str, BearingStatus]:
+    """Each bearing's status (:func:`bearing_status`), a fault likely transmitted from another
+    bearing capped at WARN and naming it (:func:`monitoring.transmission.transmissions`)."""
+    statuses = {b: bearing_status(b, [s for s in sensors if s.bearing == b]) for b in freqs}
+    deciding = {s.column: s.analysis for s in sensors}
+    transmitted = transmissions({b: (deciding[st.sensor], freqs[b])
+                                 for b, st in statuses.items()})
+    for b, t in transmitted.items():
+        st = statuses[b]
+        statuses[b] = BearingStatus(b, st.sensor, capped(st.assessment, t), t.source)
+    return statuses
 
 
 @dataclass(frozen=True)
@@ -118,7 +137,8 @@ class EnvelopeReport:
             "bearings": {b: {"status": s.assessment.status, "fault": s.assessment.fault,
                              "frequency_hz": s.assessment.frequency_hz,
                              "level_db": s.assessment.level_db,
-                             "reason": s.assessment.reason, "sensor": s.sensor}
+                             "reason": s.assessment.reason, "sensor": s.sensor,
+                             "transmitted_from": s.transmitted_from}
                          for b, s in self.bearings.items()},
             "warnings": self.warnings,
         }
@@ -234,7 +254,7 @@ def analyse(log: McapLog | str | os.PathLike, *, topic: str | None = None,
         except ValueError as e:
             raise LogError(f"{table.topic} {c}: {e}") from None
         sensors.append(SensorEnvelope(c, where[c], a))
-    statuses = {b: bearing_status(b, [s for s in sensors if s.bearing == b]) for b in freqs}
+    statuses = bearing_statuses(sensors, freqs)
     return EnvelopeReport(
         os.fspath(log.path), table.topic, _unit(table, columns), rate, float(t[0]),
         float(t[-1]), n, cfg.speed_rpm,

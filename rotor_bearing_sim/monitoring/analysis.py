@@ -1,6 +1,13 @@
 """One bearing's signal analysed as a monitor does it: indicators of the raw and the
 band-passed signal, the demodulation band chosen by the Fast Kurtogram, the fault levels in
-the squared envelope spectrum and the status. The same settings for every record."""
+the squared envelope spectra of the pre-whitened and of the raw band-passed signal (each fault
+at the stronger of the two) and the status. The same settings for every record.
+
+Why both spectra (Randall & Antoni 2011): cepstral pre-whitening removes
+discrete lines, which are what strictly periodic impacts (no slip) make, so that it takes
+most of such a fault away; the raw band-passed signal keeps them, but also keeps the
+deterministic lines a healthy machine makes, which pre-whitening removes. A fault band
+above the threshold in either is a fault."""
 from __future__ import annotations
 
 import math
@@ -10,7 +17,13 @@ from numpy.typing import ArrayLike
 
 from ..signals import as_signal, check_rate
 from .assessment import Assessment, Thresholds, assess
-from .envelope import EnvelopeSpectrum, band_pass, cepstral_prewhitening, envelope_spectrum
+from .envelope import (
+    EnvelopeSpectrum,
+    band_pass,
+    cepstral_prewhitening,
+    envelope_spectrum,
+    squared_envelope_spectrum,
+)
 from .faults import FaultFrequencies, FaultLevel, fault_bands, fault_levels
 from .indicators import Indicators, indicators
 from .kurtogram import Kurtogram, fast_kurtogram
@@ -23,8 +36,10 @@ class Settings:
     """``nlevel`` of the kurtogram (lowered to log2 N − 7 for short signals); ``prewhiten``
     cepstrally before the kurtogram and the envelope (on by default: it flattens the discrete
     lines, e.g. shaft harmonics and the ball-pass comb of a healthy bearing's varying
-    compliance, whose neighbours would beat at BPFO in the envelope); ``tolerance`` of a band's
-    peak (relative, covers slip); ``harmonics`` per fault; ``thresholds`` of the status."""
+    compliance, whose neighbours would beat at BPFO in the envelope), the raw band-passed
+    signal's envelope spectrum analysed too (strictly periodic impacts are discrete lines);
+    ``tolerance`` of a band's peak (relative, covers slip); ``harmonics`` per fault;
+    ``thresholds`` of the status."""
 
     nlevel: int = 6
     prewhiten: bool = True
@@ -36,13 +51,16 @@ class Settings:
 @dataclass(frozen=True)
 class Analysis:
     """``raw`` and ``band_passed`` indicators (unit of x), the ``kurtogram`` whose best band
-    was demodulated, the envelope ``spectrum``, the ``levels`` per fault key of FAULTS and the
-    ``assessment``."""
+    was demodulated, the envelope ``spectrum`` (of the pre-whitened signal if
+    ``Settings.prewhiten``) and ``raw_spectrum`` (of the raw band-passed signal; None without
+    pre-whitening: then ``spectrum`` is that one), the ``levels`` per fault key of FAULTS
+    (each the stronger of the two spectra's) and the ``assessment``."""
 
     raw: Indicators
     band_passed: Indicators
     kurtogram: Kurtogram
     spectrum: EnvelopeSpectrum
+    raw_spectrum: EnvelopeSpectrum | None
     levels: dict[str, FaultLevel]
     assessment: Assessment
 
@@ -80,6 +98,14 @@ def analyse(x: ArrayLike, fs: float, freqs: FaultFrequencies,
         kurtogram = fast_kurtogram(white, fs, nlevel, min_bandwidth_hz=top,
                                    min_frequency_hz=top)
     spectrum = envelope_spectrum(white, fs, band=kurtogram.band_hz if band is None else band)
+    band_passed = band_pass(a, fs, spectrum.band)
     levels = fault_levels(spectrum.f, spectrum.S, freqs, settings.tolerance, settings.harmonics)
-    return Analysis(indicators(a), indicators(band_pass(a, fs, spectrum.band)), kurtogram,
-                    spectrum, levels, assess(levels, settings.thresholds))
+    raw_spectrum = None
+    if settings.prewhiten:
+        raw_spectrum = squared_envelope_spectrum(band_passed, fs, spectrum.band)
+        raw_levels = fault_levels(raw_spectrum.f, raw_spectrum.S, freqs, settings.tolerance,
+                                  settings.harmonics)
+        levels = {k: max(v, raw_levels[k], key=lambda level: level.level_db)
+                  for k, v in levels.items()}
+    return Analysis(indicators(a), indicators(band_passed), kurtogram, spectrum, raw_spectrum,
+                    levels, assess(levels, settings.thresholds))

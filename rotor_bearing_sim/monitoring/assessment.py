@@ -20,7 +20,7 @@ class Thresholds:
     about 8 dB (the largest of ~40 bins over their median); 12 dB is exceeded by chance with
     probability ~1e-3 per fault."""
 
-    warn_db: float = 12.0
+    warn_db: float = 15.0
     error_db: float = 20.0
 
     def __post_init__(self) -> None:

@@ -16,7 +16,7 @@ from ..signals import as_signal, check_rate
 from .kurtogram import fast_kurtogram
 
 __all__ = ["EnvelopeSpectrum", "band_pass", "cepstral_prewhitening", "envelope_spectrum",
-           "power_spectrum"]
+           "power_spectrum", "squared_envelope_spectrum"]
 
 _ORDER = 4  # of the Butterworth band-pass, applied forwards and backwards (zero phase)
 
@@ -92,8 +92,14 @@ def envelope_spectrum(x: ArrayLike, fs: float, band: tuple[float, float] | None 
         a = cepstral_prewhitening(a)
     if band is None:
         band = fast_kurtogram(a, fs, nlevel, min_bandwidth_hz, min_frequency_hz).band_hz
-    squared = np.abs(signal.hilbert(band_pass(a, fs, band))) ** 2
-    f, s = power_spectrum(squared, fs)
+    return squared_envelope_spectrum(band_pass(a, fs, band), fs, band)
+
+
+def squared_envelope_spectrum(band_passed: np.ndarray, fs: float, band: tuple[float, float]
+                              ) -> EnvelopeSpectrum:
+    """The squared envelope spectrum of a signal already band-passed over ``band`` (lo, hi)
+    Hz: the power spectrum of |analytic signal|²."""
+    f, s = power_spectrum(np.abs(signal.hilbert(band_passed)) ** 2, fs)
     return EnvelopeSpectrum(f, s, (float(band[0]), float(band[1])))
 
 

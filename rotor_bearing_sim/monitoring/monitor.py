@@ -19,18 +19,13 @@ fault rings other resonances than the healthy machine); in between the last band
 sensor is demodulated (``band_updates`` 1: the offline analysis, exactly). A window that
 received nothing new is not analysed again.
 
-Transmission: a bearing's impacts reach the other bearings' housings through the shaft. A
-fault seen on a bearing whose vibration in the demodulated band (the RMS of the band-passed
-signal of the deciding sensor, not the fault's level above the floor: a transmitted copy is
-as clear as the source, only weaker) is at least :data:`TRANSMITTED_DB` below that of another
-bearing of the same fault frequencies showing the same fault is taken as transmitted: that
-bearing's status is at most WARN and says from where. The sensors are assumed of one kind and
-mounting, so that their levels compare.
+Transmission: a fault likely transmitted from another bearing is at most WARN and says from
+where (:mod:`.transmission`, the rule the offline analysis applies too).
 """
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, field
 from typing import NamedTuple, Sequence
 
 import numpy as np
@@ -41,6 +36,7 @@ from .assessment import ERROR, OK, WARN
 from .indicators import Indicators, indicators
 from .kurtogram import Kurtogram
 from .monitor_config import BearingInput, MonitorConfig, bearings_from_spindle_config
+from .transmission import Transmission, band_level_db, capped, transmissions
 
 __all__ = ["INDICATOR_COLUMNS", "STALE", "BearingStatus", "Monitor", "Problem",
            "SampleWindow", "SensorResult", "Update", "indicator_row"]
@@ -62,9 +58,6 @@ _SPECTRUM_TOP = 1.2
 #: more than this factor either way, or kurtosis by more than this (absolute)
 RECHOOSE_RMS_RATIO = 2.0
 RECHOOSE_KURTOSIS = 1.0
-#: a fault seen with a band-passed vibration this much (dB) below that of another bearing with
-#: the same fault frequencies and fault is taken as transmitted from that one
-TRANSMITTED_DB = 6.0
 
 
 class Problem(NamedTuple):
@@ -324,7 +317,7 @@ class Monitor:
         elif now - self._received > max(self.config.window_s, 2 * self.config.update_period):
             stale = f"no samples on {self.config.topic} for {now - self._received:.0f} s"
         sensors: list[SensorResult] = []
-        statuses = []
+        found = []
         for b in self._bearings:
             mine = [self._sensor(s, b, stale) for s in b.columns if s in self._phase]
             if not mine:  # none of its sensors is among `columns`
@@ -333,8 +326,15 @@ class Monitor:
             problems = list(common)
             if b.freqs is None:
                 problems.append(Problem(f"frequencies:{b.name}", b.problem))
-            statuses.append(_status(b, mine, problems, stale))
-        statuses = _transmitted(statuses, {b.name: b for b in self._bearings})
+            for r in mine:
+                problems += [p for p in r.problems if p not in problems]
+            found.append((b, mine, problems, _deciding(mine)))
+        transmitted = transmissions({b.name: (r.analysis, b.freqs) for b, _, _, r in found
+                                     if r is not None and r.analysis is not None
+                                     and b.freqs is not None})
+        statuses = [_status(b, mine, problems, stale, worst,
+                            None if problems else transmitted.get(b.name))
+                    for b, mine, problems, worst in found]
         return Update(tuple(sensors), tuple(statuses), *self._spectra(sensors))
 
     def _sensor(self, name: str, bearing: BearingInput, stale: str) -> SensorResult:
@@ -400,28 +400,38 @@ class Monitor:
         return f[keep], spectra
 
 
-def _status(bearing: BearingInput, sensors: list[SensorResult], problems: list[Problem],
-            stale: str) -> BearingStatus:
-    """A bearing's status from its sensors' results: the sensor of the worst assessment
-    decides (ahead: the higher level); input problems make it at least WARN."""
-    for r in sensors:
-        problems += [p for p in r.problems if p not in problems]
+def _deciding(sensors: list[SensorResult]) -> SensorResult | None:
+    """The analysed sensor of the worst assessment (ahead: the higher level), if any."""
     analysed = [(r, r.analysis) for r in sensors if r.analysis is not None]
+    if not analysed:
+        return None
+    return max(analysed, key=lambda ra: (_RANK[ra[1].assessment.status],
+                                         ra[1].assessment.level_db))[0]
+
+
+def _status(bearing: BearingInput, sensors: list[SensorResult], problems: list[Problem],
+            stale: str, worst: SensorResult | None, transmission: Transmission | None
+            ) -> BearingStatus:
+    """A bearing's status from its sensors' results: the ``worst`` sensor decides (its
+    assessment capped by a ``transmission``); input problems make it at least WARN."""
     texts = [p.text for p in problems]
     values: dict[str, str] = {}
-    if analysed:
-        worst, a = max(analysed, key=lambda ra: (_RANK[ra[1].assessment.status],
-                                                 ra[1].assessment.level_db))
-        level = a.assessment.status
-        texts.insert(0 if level != OK or not problems else len(texts), a.assessment.reason)
+    if worst is not None and worst.analysis is not None:
+        a = worst.analysis
+        assessment = a.assessment if transmission is None else capped(a.assessment,
+                                                                      transmission)
+        level = assessment.status
+        texts.insert(0 if level != OK or not problems else len(texts), assessment.reason)
         values = {"sensor": worst.name, "t": f"{worst.t:.6f}",
-                  "fault": a.assessment.fault or "",
-                  "frequency_hz": f"{a.assessment.frequency_hz:.2f}",
+                  "fault": assessment.fault or "",
+                  "frequency_hz": f"{assessment.frequency_hz:.2f}",
                   **{f"{k}_db": f"{v.level_db:.2f}" for k, v in a.levels.items()},
                   "band_lo_hz": f"{a.band_hz[0]:.1f}", "band_hi_hz": f"{a.band_hz[1]:.1f}",
                   "kurtosis": f"{a.band_passed.kurtosis:.3f}",
-                  "raw_kurtosis": f"{a.raw.kurtosis:.3f}"}
-        values["band_rms_db"] = f"{_db(a.band_passed.rms):.2f}"
+                  "raw_kurtosis": f"{a.raw.kurtosis:.3f}",
+                  "band_rms_db": f"{band_level_db(a):.2f}"}
+        if transmission is not None:
+            values["transmitted_from"] = transmission.source
         if bearing.freqs is not None:
             values["speed_rpm"] = f"{60.0 * bearing.freqs.f_s:g}"
         if problems and _RANK[level] < _RANK[WARN]:
@@ -433,35 +443,3 @@ def _status(bearing: BearingInput, sensors: list[SensorResult], problems: list[P
         texts.append(stale or next((r.waiting for r in sensors if r.waiting), "no assessment yet"))
     return BearingStatus(bearing.name, level, f"{bearing.name}: " + "; ".join(texts), values,
                          tuple(problems))
-
-
-def _db(rms: float) -> float:
-    """``rms`` in dB re 1 unit of x (-inf for 0)."""
-    return 20.0 * math.log10(rms) if rms > 0.0 else -math.inf
-
-
-def _transmitted(statuses: list[BearingStatus], bearings: dict[str, BearingInput]
-                 ) -> list[BearingStatus]:
-    """The statuses with a fault seen :data:`TRANSMITTED_DB` weaker than on another bearing of
-    the same fault frequencies showing the same fault capped at WARN, the message naming the
-    source."""
-    out = []
-    key = "band_rms_db"
-    for st in statuses:
-        fault = st.values.get("fault")
-        if st.level not in (WARN, ERROR) or not fault or st.problems:
-            out.append(st)
-            continue
-        mine = float(st.values[key])
-        sources = [(float(o.values[key]), o.name) for o in statuses
-                   if o.name != st.name and o.values.get("fault") == fault
-                   and bearings[o.name].freqs == bearings[st.name].freqs
-                   and float(o.values[key]) >= mine + TRANSMITTED_DB]
-        if not sources:
-            out.append(st)
-            continue
-        line_db, source = max(sources)
-        out.append(replace(st, level=WARN, message=(
-            f"{st.message}, {line_db - mine:.0f} dB weaker than at {source}: likely "
-            f"transmitted from {source}"), values={**st.values, "transmitted_from": source}))
-    return out
