@@ -54,6 +54,9 @@ spindle_sim:
         hertz_constant: 0.0        # 0 = K-bar from Hertz point-contact theory and Eq 24 (7.82e9 N/m^1.5)
         damping: 40.0              # Section 3.4.1: C_v = 40 N·s/m (Tables 7-10 are undamped;
                                    # this damping moves their frequencies by < 0.01 %)
+        faults:
+          cage_slip: 0.01          # ASSUMED: real cages slip, 1-2 % random speed (Randall & Antoni 2011);
+                                   # the paper's runs have none (the reproduction sets it to 0)
       right:
         position: 0.174            # Table 6: right bearing 0.174 m from the mass centre (+L_r, Eq 52)
         ball_count: 16
@@ -68,3 +71,5 @@ spindle_sim:
         poisson_ratio: 0.3
         hertz_constant: 0.0
         damping: 40.0
+        faults:
+          cage_slip: 0.01

@@ -249,8 +249,9 @@ FAULT_SPECS: tuple[ParamSpec, ...] = (
           read_only=False)))
 
 
-def _bearing_faults(vals: Mapping[str, Any], bearing: str, ball_count: int) -> BearingFaults:
-    """The validated faults of one bearing from the flat values (absent: the defaults)."""
+def _bearing_faults(vals: Mapping[str, Any], bearing: str, ball_count: int,
+                    base: BearingFaults = _NO_FAULTS) -> BearingFaults:
+    """The validated faults of one bearing from the flat values (absent: those of ``base``)."""
     key = f"bearings.{bearing}.faults"
 
     def group(cls: type, name: str, default: Any) -> Any:
@@ -259,7 +260,7 @@ def _bearing_faults(vals: Mapping[str, Any], bearing: str, ball_count: int) -> B
 
     kw = {}
     for f in fields(BearingFaults):
-        default = getattr(_NO_FAULTS, f.name)
+        default = getattr(base, f.name)
         kw[f.name] = (group(type(default), f.name, default) if is_dataclass(default)
                       else vals.get(f"{key}.{f.name}", default))
     faults = BearingFaults(**kw)
@@ -503,8 +504,15 @@ class TwinConfig:
     wait_for_subscribers: int = 0
 
 
+#: the embedded default's cage slip (standard deviation of the cage speed, fraction): real
+#: bearings slip by 1-2 % (Randall & Antoni 2011), so that their impacts are not strictly periodic
+DEFAULT_CAGE_SLIP = 0.01
+
+
 def _default_bearings() -> tuple[BearingConfig, ...]:
-    return (BearingConfig("left", -0.0875), BearingConfig("right", 0.174))
+    slipping = BearingFaults(cage_slip=DEFAULT_CAGE_SLIP)
+    return (BearingConfig("left", -0.0875, faults=slipping),
+            BearingConfig("right", 0.174, faults=slipping))
 
 
 @dataclass(frozen=True)
@@ -583,7 +591,10 @@ def specs_for(names: Sequence[str], named: bool = False,
             if named and s.name == "position":
                 default = None
             out.append(replace(s, name=f"bearings.{n}.{s.name}", default=default))
-        out += [replace(s, name=f"bearings.{n}.{s.name}") for s in FAULT_SPECS]
+        faults = fault_parameters(n, base.faults) if base is not None and not named else {}
+        out += [replace(s, name=f"bearings.{n}.{s.name}",
+                        default=faults.get(f"bearings.{n}.{s.name}", s.default))
+                for s in FAULT_SPECS]
     return out + sensor_specs(sensor_names, names)
 
 
@@ -642,7 +653,9 @@ def parse_parameters(params: Mapping[str, Any]) -> SpindleConfig:
                 kw[s.name] = getattr(defaults[n], s.name)
             else:
                 kw[s.name] = s.default
-        kw["faults"] = _bearing_faults(vals, n, kw["ball_count"])
+        kw["faults"] = _bearing_faults(vals, n, kw["ball_count"], defaults[n].faults
+                                       if n in defaults and "bearings.names" not in vals
+                                       else _NO_FAULTS)
         b = BearingConfig(name=n, **kw)
         _check_bearing(b)
         bearings.append(b)

@@ -15,7 +15,8 @@ SHAFT_ANGLES = np.array([0.3, 2.0, 5.5])
 
 
 def reference_run() -> dict[str, np.ndarray]:
-    cfg = load_config(None, ["speed_rpm:=3000.0"])
+    cfg = load_config(None, ["speed_rpm:=3000.0", "bearings.left.faults.cage_slip:=0.0",
+                             "bearings.right.faults.cage_slip:=0.0"])  # the fixture's: no slip
     sim = Simulator(cfg)
     sim.wrench = [200.0, -100.0, 50.0, 1.0, -1.0]
     s = sim.run(4000, matrices_every=500)

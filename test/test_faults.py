@@ -18,7 +18,13 @@ import numpy as np
 import pytest
 from scipy import signal
 
-from rotor_bearing_sim.config import BearingFaults, ConfigError, RaceSpall, load_config
+from rotor_bearing_sim.config import (
+    DEFAULT_CAGE_SLIP,
+    BearingFaults,
+    ConfigError,
+    RaceSpall,
+    load_config,
+)
 from rotor_bearing_sim.model import Bearing, kernel
 from rotor_bearing_sim.model.dynamics import Simulator
 from rotor_bearing_sim.monitoring import band_pass, envelope_spectrum, fault_levels, indicators
@@ -76,7 +82,7 @@ def test_bad_fault_parameters_are_named(override, message):
     assert message in str(err.value)
 
 
-def test_faults_round_trip_and_default_to_healthy():
+def test_faults_round_trip_and_default_to_healthy_bearings_with_cage_slip():
     cfg = load_config(None, runs.spall("outer_race")[:1] + [
         "bearings.right.faults.inner_waviness.orders:=[15, 17]",
         "bearings.right.faults.inner_waviness.amplitudes:=[1.0e-7, 2.0e-7]",
@@ -85,7 +91,7 @@ def test_faults_round_trip_and_default_to_healthy():
     assert cfg.bearings[0].faults.outer_race.depth == 2e-5
     assert cfg.bearings[0].faults.outer_race.position_deg == 270.0  # the load zone
     assert cfg.bearings[1].faults.inner_waviness.orders == (15, 17)
-    assert not load_config().bearings[0].faults.any
+    assert load_config().bearings[0].faults == BearingFaults(cage_slip=DEFAULT_CAGE_SLIP)
 
 
 # --- localized defects in the envelope spectrum ----------------------------------------------

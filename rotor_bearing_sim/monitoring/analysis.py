@@ -6,8 +6,11 @@ at the stronger of the two) and the status. The same settings for every record.
 Why both spectra (Randall & Antoni 2011): cepstral pre-whitening removes
 discrete lines, which are what strictly periodic impacts (no slip) make, so that it takes
 most of such a fault away; the raw band-passed signal keeps them, but also keeps the
-deterministic lines a healthy machine makes, which pre-whitening removes. A fault band
-above the threshold in either is a fault."""
+deterministic lines a healthy machine makes, which pre-whitening removes. So the raw one
+counts only when the band-passed signal is impulsive: its kurtosis above Gaussian noise's 3
+by :data:`IMPULSIVE_SIGMAS` standard deviations of the estimate, √(24/N) for N = 2 B T
+independent samples of a band B Hz wide over T s (a sum of lines has a kurtosis below 3). A
+fault band above the threshold in either spectrum that counts is a fault."""
 from __future__ import annotations
 
 import math
@@ -28,7 +31,12 @@ from .faults import FaultFrequencies, FaultLevel, fault_bands, fault_levels
 from .indicators import Indicators, indicators
 from .kurtogram import Kurtogram, fast_kurtogram
 
-__all__ = ["Analysis", "Settings", "analyse", "highest_band_hz"]
+__all__ = ["IMPULSIVE_SIGMAS", "Analysis", "Settings", "analyse", "highest_band_hz",
+           "impulsive_kurtosis"]
+
+#: the raw band-passed signal's envelope counts from a kurtosis this many standard deviations
+#: of the Gaussian estimate above 3 (about 3e-7 by chance)
+IMPULSIVE_SIGMAS = 5.0
 
 
 @dataclass(frozen=True)
@@ -52,9 +60,9 @@ class Settings:
 class Analysis:
     """``raw`` and ``band_passed`` indicators (unit of x), the ``kurtogram`` whose best band
     was demodulated, the envelope ``spectrum`` (of the pre-whitened signal if
-    ``Settings.prewhiten``) and ``raw_spectrum`` (of the raw band-passed signal; None without
-    pre-whitening: then ``spectrum`` is that one), the ``levels`` per fault key of FAULTS
-    (each the stronger of the two spectra's) and the ``assessment``."""
+    ``Settings.prewhiten``) and ``raw_spectrum`` (of the raw band-passed signal, None when
+    not analysed: without pre-whitening or a band not impulsive), the ``levels`` per fault
+    key of FAULTS (each the stronger of the two spectra's) and the ``assessment``."""
 
     raw: Indicators
     band_passed: Indicators
@@ -101,11 +109,19 @@ def analyse(x: ArrayLike, fs: float, freqs: FaultFrequencies,
     band_passed = band_pass(a, fs, spectrum.band)
     levels = fault_levels(spectrum.f, spectrum.S, freqs, settings.tolerance, settings.harmonics)
     raw_spectrum = None
-    if settings.prewhiten:
+    passed = indicators(band_passed)
+    if settings.prewhiten and passed.kurtosis > impulsive_kurtosis(spectrum.band, a.size / fs):
         raw_spectrum = squared_envelope_spectrum(band_passed, fs, spectrum.band)
         raw_levels = fault_levels(raw_spectrum.f, raw_spectrum.S, freqs, settings.tolerance,
                                   settings.harmonics)
         levels = {k: max(v, raw_levels[k], key=lambda level: level.level_db)
                   for k, v in levels.items()}
-    return Analysis(indicators(a), indicators(band_passed), kurtogram, spectrum, raw_spectrum,
-                    levels, assess(levels, settings.thresholds))
+    return Analysis(indicators(a), passed, kurtogram, spectrum, raw_spectrum, levels,
+                    assess(levels, settings.thresholds))
+
+
+def impulsive_kurtosis(band: tuple[float, float], seconds: float) -> float:
+    """The kurtosis from which a signal band-passed over ``band`` (Hz) for ``seconds`` s is
+    impulsive: 3 + IMPULSIVE_SIGMAS √(24/N), N = 2 (hi − lo) × seconds."""
+    n = max(2.0 * (band[1] - band[0]) * seconds, 1.0)
+    return 3.0 + IMPULSIVE_SIGMAS * math.sqrt(24.0 / n)

@@ -16,9 +16,11 @@ OK, WARN, ERROR = "OK", "WARN", "ERROR"
 @dataclass(frozen=True)
 class Thresholds:
     """Levels (dB above the local floor of the squared envelope spectrum) from which a fault
-    band is a warning and an error. With 2 % slip tolerance a band of Gaussian noise peaks at
-    about 8 dB (the largest of ~40 bins over their median); 12 dB is exceeded by chance with
-    probability ~1e-3 per fault."""
+    band is a warning and an error. From the distribution of a band's level in Gaussian noise
+    (:mod:`.false_alarms`): at the default settings (2-s windows at 25.6 kHz, 2 % tolerance,
+    both envelope spectra) a sensor's window has a fault at ≥ 12 dB with probability 8e-3,
+    ≥ 15 dB 1.6e-5 and ≥ 20 dB 3e-11, so that 10 minutes of four healthy sensors updated
+    every second (2400 windows) expect 0.04 false warnings and no false error."""
 
     warn_db: float = 15.0
     error_db: float = 20.0

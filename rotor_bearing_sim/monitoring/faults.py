@@ -14,8 +14,11 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike
 
-__all__ = ["FAULTS", "BandLevel", "FaultFrequencies", "FaultLevel", "fault_bands",
-           "fault_levels"]
+__all__ = ["FAULTS", "FLOOR_WIDTH", "BandLevel", "FaultFrequencies", "FaultLevel", "band_bins",
+           "fault_bands", "fault_levels"]
+
+#: the local floor of a band: the median within ± this × the band's centre (relative)
+FLOOR_WIDTH = 0.1
 
 #: The faults looked for, by key: (the part, the line's name).
 FAULTS: dict[str, tuple[str, str]] = {"bpfo": ("outer race", "BPFO"),
@@ -89,15 +92,25 @@ class FaultLevel:
     bands: tuple[BandLevel, ...]
 
 
+def band_bins(f: np.ndarray, centre: float, tolerance: float, floor_width: float
+              ) -> tuple[np.ndarray, np.ndarray]:
+    """Indices into the uniform frequencies ``f`` (M,) Hz of a band's peak search (within
+    ± tolerance × centre, at least 1.5 bins) and of its local floor (within ± floor_width ×
+    centre, at least 20 bins, above 0 Hz)."""
+    df = f[1] - f[0]
+    half = max(tolerance * centre, 1.5 * df)
+    window = np.flatnonzero(np.abs(f - centre) <= half)
+    around = np.flatnonzero((np.abs(f - centre) <= max(floor_width * centre, 20 * df))
+                            & (f > 0.0))
+    return window, around
+
+
 def _band(f: np.ndarray, s: np.ndarray, centre: float, tolerance: float,
           floor_width: float) -> BandLevel:
     """The peak of ``s`` (M,) within ± tolerance × centre over the median within
     ± floor_width × centre (f (M,) Hz)."""
-    df = f[1] - f[0]
-    half = max(tolerance * centre, 1.5 * df)
-    window = np.flatnonzero(np.abs(f - centre) <= half)
-    around = np.abs(f - centre) <= max(floor_width * centre, 20 * df)
-    floor = float(np.median(s[around & (f > 0.0)]))
+    window, around = band_bins(f, centre, tolerance, floor_width)
+    floor = float(np.median(s[around]))
     if window.size == 0 or not floor > 0.0:
         return BandLevel(centre, math.nan, 0.0)
     i = window[np.argmax(s[window])]
@@ -105,7 +118,8 @@ def _band(f: np.ndarray, s: np.ndarray, centre: float, tolerance: float,
 
 
 def fault_levels(f: ArrayLike, S: ArrayLike, freqs: FaultFrequencies, tolerance: float = 0.02,
-                 harmonics: int = 3, floor_width: float = 0.1) -> dict[str, FaultLevel]:
+                 harmonics: int = 3, floor_width: float = FLOOR_WIDTH
+                 ) -> dict[str, FaultLevel]:
     """Level of each fault of :data:`FAULTS` in the spectrum ``S`` (M,) over the uniform
     frequencies ``f`` (M,) Hz (e.g. :func:`.envelope_spectrum`): each band's peak within
     ± ``tolerance`` × its centre (at least 1.5 bins), over the median of S within

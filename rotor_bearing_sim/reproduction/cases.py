@@ -28,8 +28,10 @@ CAMPBELL_TABLE_SPEEDS = (0.0, 1000.0, 10000.0, 20000.0, 30000.0)
 
 
 def grinding_spindle() -> SpindleConfig:
-    """The grinding spindle of Table 6 (``config/grinding_spindle.yaml``)."""
-    return load_config(shipped_config("grinding_spindle.yaml"))
+    """The grinding spindle of Table 6 (``config/grinding_spindle.yaml``) without its cage slip
+    (the paper's runs have none)."""
+    return load_config(shipped_config("grinding_spindle.yaml"),
+                       [f"bearings.{b}.faults.cage_slip:=0.0" for b in ("left", "right")])
 
 
 def table3_bearing() -> SpindleConfig:

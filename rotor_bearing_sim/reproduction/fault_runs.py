@@ -14,7 +14,7 @@ from typing import Sequence
 
 import numpy as np
 
-from ..config import load_config
+from ..config import DEFAULT_CAGE_SLIP, load_config
 from ..model.dynamics import Samples, Simulator
 from ..monitoring import FaultFrequencies
 
@@ -23,7 +23,7 @@ SETTLE = 0.2  # s simulated and dropped before a record (past the start-up trans
 BEARING = "left"  # the defective bearing
 SPALL_WIDTH = 1.0e-3  # m of arc along the race (or the ball)
 SPALL_DEPTH = 2.0e-5  # m; the ball cannot reach deeper than 0.06 mm into a 1 mm spall
-CAGE_SLIP = 0.01  # standard deviation of the cage speed, fraction
+CAGE_SLIP = DEFAULT_CAGE_SLIP  # standard deviation of the cage speed, fraction
 CUTTING_FORCE = (0.0, -200.0, 0.0, 0.0, 0.0)  # N at the cutting nose: radial, into the load zone
 QUIET = ("rotor.gravity:=[0.0, 0.0, 0.0]", "rotor.eccentricity_a:=0.0",
          "rotor.eccentricity_b:=0.0")  # no gravity, no unbalance: a healthy bearing is silent
@@ -126,7 +126,7 @@ def load_spectra(overrides: Overrides, seconds: float = 2.0, bearing: int = 0) -
     """The load spectra of bearing ``bearing`` (index) with ``overrides`` on the quiet spindle
     (:data:`QUIET`: the healthy bearing then has no line, Wardle's waviness lines stand
     alone)."""
-    sim, s = record(list(QUIET) + list(overrides), seconds)
+    sim, s = record([*QUIET, *cage_slip(0.0), *overrides], seconds)
     f, amplitudes = hann_amplitudes(s.bearing_loads[:, bearing, :], sim.sample_rate)
     return LoadSpectra(f, amplitudes, sim)
 
@@ -144,7 +144,7 @@ class StiffnessLine:
 
 def k22_line(overrides: Overrides, seconds: float = 2.0) -> StiffnessLine:
     """K^cg_22 of the default spindle at 1000 rpm (gravity, no slip) with ``overrides``."""
-    sim, s = record(overrides, seconds, matrices_every=MATRIX_EVERY)
+    sim, s = record([*cage_slip(0.0), *overrides], seconds, matrices_every=MATRIX_EVERY)
     assert s.stiffness is not None
     k = s.stiffness[:, 1, 1]
     f, amplitude = hann_amplitudes(k, sim.sample_rate / MATRIX_EVERY)
