@@ -26,7 +26,7 @@ from .interface import ACCELEROMETERS
 from .logs import ArraySeries, LogError, McapLog, config_at
 from .model import spectra
 from .monitoring import Analysis, Assessment, FaultFrequencies, Settings
-from .monitoring.transmission import capped, transmissions
+from .monitoring.transmission import Deciding, capped, transmissions
 
 __all__ = ["BearingStatus", "EnvelopeReport", "SensorEnvelope", "analyse", "bearing_status",
            "bearing_statuses", "fault_frequencies"]
@@ -76,14 +76,15 @@ def bearing_status(bearing: str, sensors: list[SensorEnvelope]) -> BearingStatus
     return BearingStatus(bearing, worst.column, worst.analysis.assessment)
 
 
-def bearing_statuses(sensors: list[SensorEnvelope], freqs: dict[str, FaultFrequencies]
-                     ) -> dict[str, BearingStatus]:
+def bearing_statuses(sensors: list[SensorEnvelope], signals: dict[str, np.ndarray],
+                     fs: float, freqs: dict[str, FaultFrequencies]) -> dict[str, BearingStatus]:
     """Each bearing's status (:func:`bearing_status`), a fault likely transmitted from another
-    bearing capped at WARN and naming it (:func:`monitoring.transmission.transmissions`)."""
+    bearing capped at WARN and naming it (:func:`monitoring.transmission.transmissions`);
+    ``signals`` by column, sampled at ``fs`` Hz."""
     statuses = {b: bearing_status(b, [s for s in sensors if s.bearing == b]) for b in freqs}
-    deciding = {s.column: s.analysis for s in sensors}
-    transmitted = transmissions({b: (deciding[st.sensor], freqs[b])
-                                 for b, st in statuses.items()})
+    analyses = {s.column: s.analysis for s in sensors}
+    transmitted = transmissions({b: Deciding(analyses[st.sensor], signals[st.sensor], fs,
+                                             freqs[b]) for b, st in statuses.items()})
     for b, t in transmitted.items():
         st = statuses[b]
         statuses[b] = BearingStatus(b, st.sensor, capped(st.assessment, t), t.source)
@@ -254,7 +255,8 @@ def analyse(log: McapLog | str | os.PathLike, *, topic: str | None = None,
         except ValueError as e:
             raise LogError(f"{table.topic} {c}: {e}") from None
         sensors.append(SensorEnvelope(c, where[c], a))
-    statuses = bearing_statuses(sensors, freqs)
+    statuses = bearing_statuses(sensors, {c: values[:, i] for i, c in enumerate(columns)},
+                                rate, freqs)
     return EnvelopeReport(
         os.fspath(log.path), table.topic, _unit(table, columns), rate, float(t[0]),
         float(t[-1]), n, cfg.speed_rpm,

@@ -36,7 +36,7 @@ from .assessment import ERROR, OK, WARN
 from .indicators import Indicators, indicators
 from .kurtogram import Kurtogram
 from .monitor_config import BearingInput, MonitorConfig, bearings_from_spindle_config
-from .transmission import Transmission, band_level_db, capped, transmissions
+from .transmission import Deciding, Transmission, band_level_db, capped, transmissions
 
 __all__ = ["INDICATOR_COLUMNS", "STALE", "BearingStatus", "Monitor", "Problem",
            "SampleWindow", "SensorResult", "Update", "indicator_row"]
@@ -329,9 +329,10 @@ class Monitor:
             for r in mine:
                 problems += [p for p in r.problems if p not in problems]
             found.append((b, mine, problems, _deciding(mine)))
-        transmitted = transmissions({b.name: (r.analysis, b.freqs) for b, _, _, r in found
-                                     if r is not None and r.analysis is not None
-                                     and b.freqs is not None})
+        transmitted = transmissions({
+            b.name: Deciding(r.analysis, self._windows[r.name].latest(), self._fs, b.freqs)
+            for b, _, _, r in found if r is not None and r.analysis is not None
+            and b.freqs is not None and self._fs is not None})
         statuses = [_status(b, mine, problems, stale, worst,
                             None if problems else transmitted.get(b.name))
                     for b, mine, problems, worst in found]

@@ -3,24 +3,30 @@ through the shaft, so a spall on one bearing also shows, weaker, on its neighbou
 geometry. The one rule, used live (:class:`~.monitor.Monitor`) and offline
 (:func:`rotor_bearing_sim.envelope_analysis.analyse`).
 
-A fault seen on a bearing whose vibration in the demodulated band (the RMS of the band-passed
-signal of its deciding sensor, not the fault's level above the floor: a transmitted copy is as
-clear as the source, only weaker) is at least :data:`TRANSMITTED_DB` below that of another
-bearing of the same fault frequencies showing the same fault is taken as transmitted from the
-strongest such bearing: its status is at most WARN and says from where. The sensors are
-assumed of one kind and mounting, so that their levels compare.
+A fault seen on a bearing is taken as transmitted from another bearing of the same fault
+frequencies showing the same fault if its fault line is at least :data:`TRANSMITTED_DB`
+weaker there in both bearings' demodulated bands: the line of the squared envelope spectrum
+of the raw signal of each one's deciding sensor, band-passed over the band (the bearings'
+sensors differ in level from band to band; the line's power, not its level above the floor,
+as a transmitted copy is as clear as the source, only weaker; dB of amplitude, the line's
+power going as amplitude⁴). Its status is then at most WARN and says from where (the
+strongest such source). The sensors are assumed of one kind and mounting.
 """
 from __future__ import annotations
 
 import math
 from dataclasses import dataclass, replace
-from typing import Mapping
+from typing import Mapping, NamedTuple
+
+import numpy as np
 
 from .analysis import Analysis
 from .assessment import ERROR, WARN, Assessment
+from .envelope import band_pass, squared_envelope_spectrum
 from .faults import FaultFrequencies
 
-__all__ = ["TRANSMITTED_DB", "Transmission", "band_level_db", "capped", "transmissions"]
+__all__ = ["TRANSMITTED_DB", "Deciding", "Transmission", "band_level_db", "capped",
+           "transmissions"]
 
 #: a fault seen with a band-passed vibration this much (dB) below that of another bearing with
 #: the same fault frequencies and fault is taken as transmitted from that one
@@ -42,25 +48,53 @@ class Transmission:
 
 def band_level_db(analysis: Analysis) -> float:
     """The band-passed signal's RMS in dB re 1 unit of the signal (−inf for 0)."""
-    rms = analysis.band_passed.rms
+    return _db(analysis.band_passed.rms)
+
+
+def _db(rms: float) -> float:
     return 20.0 * math.log10(rms) if rms > 0.0 else -math.inf
 
 
-def transmissions(deciding: Mapping[str, tuple[Analysis, FaultFrequencies]]
-                  ) -> dict[str, Transmission]:
-    """For each bearing (name → the analysis of its deciding sensor and its frequencies) whose
-    fault is likely transmitted from another: that source and how much weaker."""
-    faulty = {b: (a, f, band_level_db(a)) for b, (a, f) in deciding.items()
-              if a.assessment.status in (WARN, ERROR) and a.assessment.fault}
+class Deciding(NamedTuple):
+    """A bearing's deciding sensor: its ``analysis``, its ``signal`` (N,) sampled at ``fs``
+    Hz, and the bearing's fault frequencies ``freqs``."""
+
+    analysis: Analysis
+    signal: np.ndarray
+    fs: float
+    freqs: FaultFrequencies
+
+
+def transmissions(deciding: Mapping[str, Deciding]) -> dict[str, Transmission]:
+    """For each bearing (name → its deciding sensor) whose fault is likely transmitted from
+    another: that source and how much weaker."""
+    faulty = {b: d for b, d in deciding.items()
+              if d.analysis.assessment.status in (WARN, ERROR) and d.analysis.assessment.fault}
     out = {}
-    for b, (a, freqs, mine) in faulty.items():
-        sources = [(level, o) for o, (other, f, level) in faulty.items()
-                   if o != b and other.assessment.fault == a.assessment.fault and f == freqs
-                   and level >= mine + TRANSMITTED_DB]
+    for b, d in faulty.items():
+        sources = []
+        for o, other in faulty.items():
+            if (o == b or other.analysis.assessment.fault != d.analysis.assessment.fault
+                    or other.freqs != d.freqs or other.fs != d.fs):
+                continue
+            line = other.analysis.assessment.frequency_hz
+            weaker = min(5.0 * math.log10(max(_line(other, band, line), 1e-300)
+                                          / max(_line(d, band, line), 1e-300))
+                         for band in {other.analysis.band_hz, d.analysis.band_hz})
+            if weaker >= TRANSMITTED_DB:
+                sources.append((weaker, o))
         if sources:
-            level, source = max(sources)
-            out[b] = Transmission(source, level - mine)
+            weaker, source = max(sources)
+            out[b] = Transmission(source, weaker)
     return out
+
+
+def _line(d: Deciding, band: tuple[float, float], frequency_hz: float) -> float:
+    """The largest bin within 2 bins of ``frequency_hz`` of the squared envelope spectrum of
+    ``d``'s signal band-passed over ``band`` (Hz), unit⁴."""
+    f, s = squared_envelope_spectrum(band_pass(d.signal, d.fs, band), d.fs, band)[:2]
+    near = np.abs(f - frequency_hz) <= 2.0 * (f[1] - f[0])
+    return float(np.max(s[near])) if np.any(near) else 0.0
 
 
 def capped(assessment: Assessment, transmission: Transmission) -> Assessment:
