@@ -46,7 +46,7 @@ def test_shipped_files_type_floats_as_floats(name):
     parameter and clash with the node's declaration."""
     for key, value in read_params_file(CONFIG_DIR / name).items():
         parts = key.split(".")
-        spec = (bearing_spec(parts[2]) if parts[0] == "bearings" and len(parts) == 3
+        spec = (bearing_spec(".".join(parts[2:])) if parts[0] == "bearings" and len(parts) >= 3
                 else global_spec(key))
         assert spec is not None, key
         if spec.kind is float:

@@ -35,6 +35,7 @@ def monitored(cfg: SpindleConfig, seconds: float, monitor: MonitorConfig = Monit
         while pending and pending[0][0] <= sim.time:
             sim.set_faults(pending.pop(0)[1])
         s = sim.run(block)
+        assert s.accelerometers is not None  # the configuration's sensors
         live.feed(columns, np.column_stack((s.t, s.accelerometers)), sim.time)
         if sim.time >= next_update - 0.5 / fs:
             update = live.update(sim.time)
