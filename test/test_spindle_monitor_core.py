@@ -8,7 +8,8 @@ import numpy as np
 import pytest
 
 from rotor_bearing_sim.config import ConfigError, SpindleConfig, to_yaml
-from rotor_bearing_sim.monitoring import analysis
+from rotor_bearing_sim.envelope_analysis import SensorEnvelope, bearing_statuses
+from rotor_bearing_sim.monitoring import FaultFrequencies, analysis
 from rotor_bearing_sim.monitoring.monitor import (
     INDICATOR_COLUMNS,
     Monitor,
@@ -353,3 +354,24 @@ def test_analyse_with_the_kurtogram_of_the_same_signal_is_the_same_analysis():
     assert again.levels == fresh.levels and again.assessment == fresh.assessment
     with pytest.raises(ValueError, match="sample rate 1500 Hz too low"):
         analyse(x[:4096], 1500.0, freqs)  # 3 BPFI + f_s = 474 Hz needs 1.9 kHz
+
+
+def test_the_offline_analysis_applies_the_same_transmission_rule():
+    """The window of the transmission test analysed as ``spindle_fft --envelope`` does it
+    (envelope_analysis.bearing_statuses over the same samples): the same levels, and the
+    right bearing capped at WARN naming left, as live."""
+    monitor, stream = started(band_updates=1)
+    stream.faulty, stream.echo = "left_y", ("right_x", 0.25)
+    rows = stream.rows(round(2.0 * FS))
+    monitor.feed(("t", *SENSORS), rows, stream.now)
+    live = {s.name: s for s in monitor.update(stream.now).statuses}
+    freqs = FaultFrequencies(*(FREQS[k] for k in ("f_s", "f_c", "bpfo", "bpfi", "bsf")))
+    where = {s: s.split("_")[0] for s in SENSORS}
+    sensors = [SensorEnvelope(s, where[s], analysis.analyse(rows[:, 1 + i], FS, freqs))
+               for i, s in enumerate(SENSORS)]
+    offline = bearing_statuses(sensors, {s: rows[:, 1 + i] for i, s in enumerate(SENSORS)},
+                               FS, {"left": freqs, "right": freqs})
+    assert offline["left"].assessment.status == live["left"].level == "ERROR"
+    assert offline["right"].assessment.status == live["right"].level == "WARN"
+    assert offline["right"].transmitted_from == live["right"].values["transmitted_from"] == "left"
+    assert offline["right"].assessment.reason in live["right"].message

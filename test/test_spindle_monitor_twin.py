@@ -3,10 +3,9 @@ every bearing; an outer-race, a ball and an inner-race spall set through the twi
 service → the monitor names that fault of that bearing within window + 2 update periods, and
 OK again as long after the spall is removed. The bands follow a speed change.
 
-Every bearing has 1 % cage slip, as real bearings (without it the impacts are strictly
-periodic and the monitor's pre-whitening takes most of them away). A race spall must be an
-ERROR naming it; the ball spall, whose impacts are modulated by the load zone at f_c and
-spread over sidebands, a WARN or ERROR naming the ball (its 2×BSF line stands some 15-25 dB
+The twin runs on its defaults (1 % cage slip on every bearing, as real bearings). A race
+spall must be an ERROR naming it; the ball spall, whose impacts are modulated by the load
+zone at f_c and spread over sidebands, a WARN or ERROR naming the ball (its 2×BSF line stands some 15-25 dB
 above the floor in a 2-s window). The levels reached are printed with -s. Its own module, so
 that its twin and monitor are gone before the other monitor tests start."""
 from __future__ import annotations
@@ -35,8 +34,7 @@ def twin(tmp_path_factory):
     probe, nodes = Probe(), Nodes()
     session = Session(probe)
     try:
-        nodes.start("spindle_sim", "-p", "bearings.left.faults.cage_slip:=0.01", "-p",
-                    "bearings.right.faults.cage_slip:=0.01", log=logs / "twin.log")
+        nodes.start("spindle_sim", log=logs / "twin.log")
         nodes.start("spindle_monitor", *monitor_args(),
                     log=logs / "monitor.log")
         yield session

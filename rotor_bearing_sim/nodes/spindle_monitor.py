@@ -5,8 +5,8 @@ spindle_config (bearings, sensor → bearing map, characteristic frequencies at 
 contact angle, so the fault bands follow a speed change). For a real sensor topic, the
 bearings, their columns and fault orders are parameters instead (bearings.names, at
 speed_rpm). Every update_period it analyses the last window_s of each sensor (squared
-envelope spectrum of the band the Fast Kurtogram chooses, fault levels above the local floor:
-the library rotor_bearing_sim.monitoring) and publishes:
+envelope spectra of the band the Fast Kurtogram chooses, pre-whitened and raw, fault levels
+above the local floor: the library rotor_bearing_sim.monitoring) and publishes:
 
     monitor/indicators         one row per sensor (rows labelled with the sensor names):
                                t,rms,peak,crest,kurtosis,band_lo_hz,band_hi_hz,bpfo_db,
@@ -23,7 +23,7 @@ naming it and a throttled warning, never a fault status; the monitor recovers wh
 returns.
 
 Example:
-    spindle_monitor --ros-args -p window_s:=2.0 -p warn_db:=12.0
+    spindle_monitor --ros-args -p window_s:=2.0 -p warn_db:=15.0
     spindle_monitor --ros-args -p topic:=/vibration -p bearings.names:="['de']" \
         -p bearings.de.columns:="['de_accel']" -p bearings.de.bpfo:=3.5848 \
         -p bearings.de.bpfi:=5.4152 -p bearings.de.bsf:=2.357 -p bearings.de.ftf:=0.39828 \
