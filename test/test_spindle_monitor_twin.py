@@ -5,9 +5,10 @@ OK again as long after the spall is removed. The bands follow a speed change.
 
 The twin runs on its defaults (1 % cage slip on every bearing, as real bearings). A race
 spall must be an ERROR naming it; the ball spall, whose impacts are modulated by the load
-zone at f_c and spread over sidebands, a WARN or ERROR naming the ball (its 2×BSF line stands some 15-25 dB
-above the floor in a 2-s window). The levels reached are printed with -s. Its own module, so
-that its twin and monitor are gone before the other monitor tests start."""
+zone at f_c and spread over sidebands, a WARN or ERROR naming the ball (its 2×BSF line
+stands some 15-25 dB above the floor in a 2-s window). The levels reached are printed with
+-s. Its own module, so that its twin and monitor are gone before the other monitor tests
+start."""
 from __future__ import annotations
 
 import time
