@@ -67,6 +67,7 @@ from .sensors import (  # noqa: F401
 )
 from .shipped import SHIPPED_SHARE, shipped_config, shipped_config_dirs, shipped_names  # noqa: F401
 from .spindle import (  # noqa: F401
+    DEFAULT_CAGE_SLIP,
     DOF_NAMES,
     LOAD_NAMES,
     BearingConfig,
