@@ -416,6 +416,7 @@ def test_quasi_linear_is_the_linearisation_of_the_nonlinear_model():
     assert 1.6 <= diffs[0] / diffs[1] <= 2.4, diffs
 
 
+@pytest.mark.slow
 def test_diagonal_coupling_agrees_axially_and_uncouples_the_lateral_motion():
     """K_inc, D_inc: the axial motion under an axial load is the nonlinear one to second
     order; a lateral force moves x alone, while the full K^cg also tilts the rotor (K_15)."""
@@ -429,6 +430,7 @@ def test_diagonal_coupling_agrees_axially_and_uncouples_the_lateral_motion():
     assert 0.174 * np.abs(q_full[:, 4]).max() >= 0.1 * np.abs(q_full[:, 0]).max()
 
 
+@pytest.mark.slow
 def test_every_contact_model_starts_at_rest_in_its_own_equilibrium():
     """initial_state: equilibrium is the static equilibrium of the model that runs: the
     quasi-linear models start at their own rest state K^cg(q) q = F (quasi_linear_equilibrium),
