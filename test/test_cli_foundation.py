@@ -1,6 +1,9 @@
 """The installed command-line tools, run as a user runs them (console scripts in a subprocess):
 normative JSON keys, readable tables, exit code 2 with one line naming the bad argument or
 parameter and 1 for a run-time failure, never a traceback; spindle_demo stopped by a signal."""
+import contextlib
+import importlib
+import io
 import json
 import os
 import signal
@@ -23,11 +26,17 @@ BIN = Path(sys.executable).parent
 CONFIG = REPO / "config"
 
 
-def cli(name, *args):
-    exe = BIN / name
-    assert exe.exists(), f"console script {exe} missing: pip install -e . first"
-    return subprocess.run([str(exe), *map(str, args)], capture_output=True, text=True,
-                          cwd=REPO, timeout=300)
+def cli(name, *args, cwd=REPO) -> subprocess.CompletedProcess:
+    """The tool ``name``'s ``main`` in this process, from ``cwd`` (the console scripts' own
+    exit statuses are proven by test_bad_inputs.py): its status, stdout and stderr."""
+    main = importlib.import_module(f"rotor_bearing_sim.cli.{name}").main
+    out, err = io.StringIO(), io.StringIO()
+    with contextlib.chdir(cwd), contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
+        try:
+            code = main([str(a) for a in args])
+        except SystemExit as e:  # argparse's --help
+            code = e.code if isinstance(e.code, int) else 1
+    return subprocess.CompletedProcess([name, *args], code, out.getvalue(), err.getvalue())
 
 
 def test_spindle_modes_json():
@@ -173,9 +182,8 @@ def test_negative_numbers_in_scientific_notation_are_values():
 def test_config_names_a_shipped_configuration(config, tmp_path):
     """--config takes a shipped configuration's name when no such file is in the working
     directory; the name lists in --help."""
-    res = subprocess.run([str(BIN / "spindle_modes"), "--config", config, "--json",
-                          "--operating-point", "zero"], capture_output=True, text=True,
-                         cwd=tmp_path, timeout=300)
+    res = cli("spindle_modes", "--config", config, "--json", "--operating-point", "zero",
+              cwd=tmp_path)
     assert res.returncode == 0, res.stderr
     default = json.loads(cli("spindle_modes", "--operating-point", "zero", "--json").stdout)
     assert json.loads(res.stdout)["modes"] == default["modes"]  # the file is the default
@@ -201,6 +209,8 @@ def _alive(pid: int) -> bool:
 
 
 @pytest.mark.parametrize("sig", [signal.SIGTERM, signal.SIGINT])
+@pytest.mark.ros
+@pytest.mark.slow
 def test_spindle_demo_stops_its_nodes_on_a_signal(sig, tmp_path):
     """SIGINT / SIGTERM while the nodes run: both nodes stop, the temporary parameters file is
     removed, the log recorded so far stays readable, exit 0."""
@@ -241,6 +251,7 @@ def test_spindle_demo_stops_its_nodes_on_a_signal(sig, tmp_path):
         assert make_reader(f).get_summary().statistics.message_count > 0
 
 
+@pytest.mark.slow
 def test_spindle_simulate_stopped_by_sigterm_leaves_no_partial_file(tmp_path):
     """SIGTERM mid-run: exit 143 (128 + 15), no traceback, no half-written output."""
     out = tmp_path / "run.npz"

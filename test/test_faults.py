@@ -19,6 +19,7 @@ import pytest
 from scipy import signal
 
 from rotor_bearing_sim.config import (
+    DEFAULT_CAGE_SLIP,
     SPALL_PARTS,
     BearingFaults,
     ConfigError,
@@ -82,7 +83,7 @@ def test_bad_fault_parameters_are_named(override, message):
     assert message in str(err.value)
 
 
-def test_faults_round_trip_and_default_to_healthy():
+def test_faults_round_trip_and_default_to_healthy_bearings_with_cage_slip():
     cfg = load_config(None, runs.spall("outer_race")[:1] + [
         "bearings.right.faults.inner_waviness.orders:=[15, 17]",
         "bearings.right.faults.inner_waviness.amplitudes:=[1.0e-7, 2.0e-7]",
@@ -91,7 +92,7 @@ def test_faults_round_trip_and_default_to_healthy():
     assert cfg.bearings[0].faults.outer_race.depth == 2e-5
     assert cfg.bearings[0].faults.outer_race.position_deg == 270.0  # the load zone
     assert cfg.bearings[1].faults.inner_waviness.orders == (15, 17)
-    assert not load_config().bearings[0].faults.any
+    assert load_config().bearings[0].faults == BearingFaults(cage_slip=DEFAULT_CAGE_SLIP)
 
 
 # --- localized defects in the envelope spectrum ----------------------------------------------
@@ -134,6 +135,7 @@ def test_ball_spall_gives_twice_bsf_with_cage_sidebands():
     assert min(carrier.level_db, lower.level_db, upper.level_db) >= 6.0, bands[:3]
 
 
+@pytest.mark.slow
 def test_healthy_bearings_show_no_fault_band_and_gaussian_kurtosis():
     """20 seeds (slip and noise): a fault band ≥ 6 dB in at most one; kurtosis 3 ± 0.5."""
     hits = 0
@@ -147,6 +149,7 @@ def test_healthy_bearings_show_no_fault_band_and_gaussian_kurtosis():
     assert hits <= 1
 
 
+@pytest.mark.slow
 def test_bpfo_line_converges_with_the_step():
     """The BPFO line of the envelope spectrum within 10 % of a run at 4× finer steps, at the
     default speed and at 10 000 rpm (the step resolves spall entry and exit and the

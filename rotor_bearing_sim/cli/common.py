@@ -21,6 +21,7 @@ import numpy as np
 
 from ..config import ConfigError, SpindleConfig, load_config, shipped_config, shipped_names
 from ..errors import EXIT_FAILURE, EXIT_USAGE, InputError, RunFailure, UsageError
+from ..nodes.stop_request import SIGNALS as STOP_SIGNALS
 
 #: the arrays of a run may take at most this fraction of the physical memory
 MEMORY_FRACTION = 0.5
@@ -198,12 +199,17 @@ def run(prog: str, body: Callable[[], int | None]) -> int:
     one line and exit code 1. Ctrl-C exits 130, SIGTERM 143 (the usual 128 + the signal
     number), a closed pipe 0, all without a traceback."""
     main_thread = threading.current_thread() is threading.main_thread()
-    previous = {}
+    previous, mask = {}, None
     if main_thread:
         _received.clear()
         previous = {signal.SIGTERM: signal.signal(signal.SIGTERM, _terminate)}
-        if signal.getsignal(signal.SIGINT) is signal.default_int_handler:
+        # Python's own handler, or none: SIGINT ignored from the start, as a non-interactive
+        # shell starts a background job (`cmd &` in a script, CI runners), would let Ctrl-C
+        # pass unnoticed; the nodes stop on it too. A caller's own handler is kept.
+        if signal.getsignal(signal.SIGINT) in (signal.default_int_handler, signal.SIG_IGN,
+                                               signal.SIG_DFL):
             previous[signal.SIGINT] = signal.signal(signal.SIGINT, _interrupt)
+        mask = signal.pthread_sigmask(signal.SIG_UNBLOCK, STOP_SIGNALS)  # blocked by a parent
     try:
         code = body() or 0
         check_signals()  # a stop request swallowed on the way: the run was still interrupted
@@ -224,3 +230,5 @@ def run(prog: str, body: Callable[[], int | None]) -> int:
     finally:
         for signum, handler in previous.items():
             signal.signal(signum, handler)
+        if mask is not None:
+            signal.pthread_sigmask(signal.SIG_SETMASK, mask)

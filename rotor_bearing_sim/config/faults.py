@@ -135,8 +135,9 @@ FAULT_SPECS: tuple[ParamSpec, ...] = (
           read_only=False)))
 
 
-def bearing_faults(vals: Mapping[str, Any], bearing: str, ball_count: int) -> BearingFaults:
-    """The validated faults of one bearing from the flat values (absent: the defaults)."""
+def bearing_faults(vals: Mapping[str, Any], bearing: str, ball_count: int,
+                   base: BearingFaults = _NO_FAULTS) -> BearingFaults:
+    """The validated faults of one bearing from the flat values (absent: those of ``base``)."""
     key = f"bearings.{bearing}.faults"
 
     def group(cls: type, name: str, default: Any) -> Any:
@@ -145,7 +146,7 @@ def bearing_faults(vals: Mapping[str, Any], bearing: str, ball_count: int) -> Be
 
     kw = {}
     for f in fields(BearingFaults):
-        default = getattr(_NO_FAULTS, f.name)
+        default = getattr(base, f.name)
         kw[f.name] = (group(type(default), f.name, default) if is_dataclass(default)
                       else vals.get(f"{key}.{f.name}", default))
     faults = BearingFaults(**kw)
