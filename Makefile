@@ -19,6 +19,8 @@ export NUMBA_CACHE_DIR ?= $(CURDIR)/.numba_cache/$(MODEL_HASH)
 
 DURATION ?= 10
 OUT      ?= demo_output
+# the demo's Foxglove live view (spindle_live on ws://127.0.0.1:$(LIVE_PORT)); empty: none
+LIVE_PORT ?= 8765
 
 .PHONY: setup demo test bench soak reproduce clean constraints
 
@@ -26,10 +28,11 @@ setup: $(STAMP)
 
 # The test environment is pinned: requirements/constraints.txt holds the versions the suite last
 # passed with. `make constraints` re-resolves the ranges in a scratch venv and rewrites it.
-REQUIREMENTS = -r requirements/ros-pypi.txt -r requirements/test.txt -r requirements/dataset.txt
+REQUIREMENTS = -r requirements/ros-pypi.txt -r requirements/test.txt -r requirements/dataset.txt \
+	-r requirements/live.txt
 
 $(STAMP): setup.py requirements/ros-pypi.txt requirements/test.txt requirements/dataset.txt \
-		requirements/constraints.txt
+		requirements/live.txt requirements/constraints.txt
 	$(PYTHON) -m venv $(VENV)
 	$(BIN)/pip install -q --upgrade pip
 	$(BIN)/pip install -q -c requirements/constraints.txt $(REQUIREMENTS)
@@ -47,7 +50,7 @@ constraints:
 	rm -rf .venv-constraints
 
 demo: $(STAMP)
-	$(BIN)/spindle_demo --duration $(DURATION) --out $(OUT)
+	$(BIN)/spindle_demo --duration $(DURATION) --out $(OUT) $(if $(LIVE_PORT),--live-port $(LIVE_PORT))
 
 test: $(STAMP)
 	$(BIN)/python -m pytest -q test

@@ -3,7 +3,7 @@
 README)::
 
     ros2 launch rotor_bearing_sim spindle_twin.launch.py [params_file:=FILE] [output:=run.mcap]
-        [wait_for_subscribers:=1] [monitor:=true]
+        [wait_for_subscribers:=1] [monitor:=true] [live:=false]
 
 The nodes read ``params_file`` (its ``spindle_sim:``, ``spindle_monitor:`` and
 ``mcap_recorder:`` sections, or ``/**``); the default is the shipped grinding spindle. The
@@ -11,7 +11,9 @@ recorder records the twin's topics and the monitor's (its statuses on /diagnosti
 twin holds its time at 0 until each of its topics has ``wait_for_subscribers`` subscribers
 (default 1: the recorder's), so the recording starts at t = 0. Set it to 0 if the recorder's
 ``topics`` leave some of the twin's topics out. ``monitor:=false`` leaves the condition
-monitor (``spindle_monitor`` on the housing accelerometers) out.
+monitor (``spindle_monitor`` on the housing accelerometers) out. ``live:=true`` adds the
+Foxglove live view ``spindle_live`` (its ``spindle_live:`` section: host, port; default
+ws://127.0.0.1:8765; needs the ``live`` extra, foxglove-sdk).
 """
 import os
 
@@ -42,6 +44,10 @@ def generate_launch_description():
         DeclareLaunchArgument(
             "monitor", default_value="true",
             description="run the condition monitor spindle_monitor on the accelerometers"),
+        DeclareLaunchArgument(
+            "live", default_value="false",
+            description="serve the topics to Foxglove over WebSocket (spindle_live, default "
+                        "ws://127.0.0.1:8765)"),
         Node(package="rotor_bearing_sim", executable="spindle_sim", name="spindle_sim",
              parameters=[params,
                          {"wait_for_subscribers": LaunchConfiguration("wait_for_subscribers")}],
@@ -49,6 +55,9 @@ def generate_launch_description():
         Node(package="rotor_bearing_sim", executable="spindle_monitor", name="spindle_monitor",
              parameters=[params], output="screen",
              condition=IfCondition(LaunchConfiguration("monitor"))),
+        Node(package="rotor_bearing_sim", executable="spindle_live", name="spindle_live",
+             parameters=[params], output="screen",
+             condition=IfCondition(LaunchConfiguration("live"))),
         Node(package="rotor_bearing_sim", executable="mcap_recorder", name="mcap_recorder",
              parameters=[params, {"output": LaunchConfiguration("output")}], output="screen"),
     ])

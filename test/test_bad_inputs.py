@@ -120,7 +120,7 @@ def run_tool(scratch: Path, tool: str, args) -> subprocess.CompletedProcess:
         pytest.fail(f"{tool} {' '.join(args)}: still running after {NODE_TIMEOUT_S} s (accepted)")
 
 
-NODES = ("spindle_sim", "mcap_recorder", "mcap_player", "spindle_monitor")
+NODES = ("spindle_sim", "mcap_recorder", "mcap_player", "spindle_monitor", "spindle_live")
 SHORT = ["-p", "max_duration:=0.05", "-p", "real_time_factor:=0.0"]  # spindle_sim, if accepted
 UNWRITABLE = "/proc/no_such_dir_here/out"  # cannot be created, even by root
 
@@ -187,6 +187,9 @@ ROWS = [
     ("spindle_demo", ["--duration", "4"], "--fault-at"),
     ("spindle_demo", ["--fault-at", "9"], "--fault-at"),
     ("spindle_demo", ["--fault-at", "nan"], "--fault-at"),
+    ("spindle_demo", ["--live-port", "70000"], "--live-port"),
+    ("spindle_demo", ["--live-port", "0"], "--live-port"),
+    ("spindle_demo", ["--live-port", "web"], "--live-port"),
     # spindle_fft
     ("spindle_fft", ["missing.mcap"], "missing.mcap"),
     ("spindle_fft", ["latin1.yaml"], "latin1.yaml"),
@@ -254,6 +257,11 @@ ROWS = [
     ("spindle_monitor", ["--ros-args", "-p", "bearings.names:=['de']"], "bearings.de.columns"),
     ("spindle_monitor", ["--ros-args", "-p", "columns:=['a,b']"], "columns"),
     ("spindle_monitor", ["--ros-args", "-p", "nonsense:=1"], "nonsense"),
+    ("spindle_live", ["--ros-args", "-p", "port:=70000"], "port"),
+    ("spindle_live", ["--ros-args", "-p", "host:=256.1.1.1"], "host"),
+    ("spindle_live", ["--ros-args", "-p", "backlog:=0"], "backlog"),
+    ("spindle_live", ["--ros-args", "-p", "nodes:=['']"], "nodes"),
+    ("spindle_live", ["--ros-args", "-p", "nonsense:=1"], "nonsense"),
 ]
 
 

@@ -1,7 +1,8 @@
 """The launch file (launch/spindle_twin.launch.py), read as Python source: ``launch`` and
 ``launch_ros`` are not installable from PyPI, so it is parsed, not run. Its nodes are the
-package's executables, each launch argument it reads is declared, and the condition monitor is
-started by the argument ``monitor`` (default true)."""
+package's executables, each launch argument it reads is declared, the condition monitor is
+started by the argument ``monitor`` (default true) and the Foxglove live view by ``live``
+(default false)."""
 import ast
 from pathlib import Path
 
@@ -54,25 +55,33 @@ def test_every_argument_read_is_declared(tree):
 
 def test_nodes_are_the_package_s_executables(tree):
     nodes = {literal(keyword(c, "executable")): c for c in calls(tree, "Node")}
-    assert set(nodes) == {"spindle_sim", "spindle_monitor", "mcap_recorder"}
+    assert set(nodes) == {"spindle_sim", "spindle_monitor", "mcap_recorder", "spindle_live"}
     assert all(literal(keyword(c, "package")) == "rotor_bearing_sim" for c in nodes.values())
     assert all(literal(keyword(c, "name")) == e for e, c in nodes.items())
     scripts = console_scripts()
-    assert {"spindle_sim", "mcap_recorder"} <= scripts
+    assert {"spindle_sim", "mcap_recorder", "spindle_live"} <= scripts
     if "spindle_monitor" not in scripts:
         pytest.skip("the spindle_monitor console script is not in setup.py yet")
 
 
-def test_monitor_is_on_by_the_monitor_argument(tree):
-    """``monitor:=true`` (the default) starts spindle_monitor, ``monitor:=false`` not: its Node
-    has IfCondition(LaunchConfiguration('monitor')); the other nodes have no condition."""
-    assert declared(tree)["monitor"] == "true"
+OPTIONAL = {"spindle_monitor": ("monitor", "true"), "spindle_live": ("live", "false")}
+
+
+@pytest.mark.parametrize("executable", sorted(OPTIONAL))
+def test_optional_nodes_are_on_by_their_argument(tree, executable):
+    """``monitor:=true`` (the default) starts spindle_monitor, ``live:=true`` (default false)
+    spindle_live: each Node has IfCondition(LaunchConfiguration(its argument)); the twin and
+    the recorder have no condition."""
+    argument, default = OPTIONAL[executable]
+    assert declared(tree)[argument] == default
     for call in calls(tree, "Node"):
         condition = keyword(call, "condition")
-        if literal(keyword(call, "executable")) != "spindle_monitor":
+        name = literal(keyword(call, "executable"))
+        if name not in OPTIONAL:
             assert condition is None
+            continue
+        if name != executable:
             continue
         assert isinstance(condition, ast.Call) and condition.func.id == "IfCondition"
         (arg,) = condition.args
-        assert arg.func.id == "LaunchConfiguration" and literal(arg.args[0]) == "monitor"
-
+        assert arg.func.id == "LaunchConfiguration" and literal(arg.args[0]) == argument

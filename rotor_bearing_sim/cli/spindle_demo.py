@@ -16,6 +16,9 @@ dB. Leaves in ``--out``: ``spindle.mcap``, ``spectrum_y.png``, ``spectrum_k35.pn
 ``envelope_healthy_vs_faulty.png`` and ``summary.json``. The amplitude spectra leave out the
 start-up transient (the first 0.5 s, or a tenth of a shorter run).
 
+With ``--live-port`` the Foxglove live view ``spindle_live`` runs beside them on
+ws://127.0.0.1:PORT and the demo prints the address to open in Foxglove.
+
 SIGINT or SIGTERM while the nodes run stops them (SIGINT, then SIGTERM and SIGKILL after GRACE_S
 each), keeps the log recorded so far, skips the analysis and exits 0.
 """
@@ -95,7 +98,20 @@ def build_parser() -> common.Parser:
     p.add_argument("--real-time-factor", type=common.finite_float, default=1.0, metavar="F",
                    help="simulated s per wall s (default 1; 0 = as fast as possible, which "
                    "the monitor may not keep up with)")
+    p.add_argument("--live-port", type=int, metavar="PORT",
+                   help="also serve the run live to Foxglove on ws://127.0.0.1:PORT "
+                   "(spindle_live; default: no live view)")
     return p
+
+
+def _live_url(args) -> str | None:
+    """The live view's address (None without --live-port)."""
+    if args.live_port is None:
+        return None
+    if not 1 <= args.live_port <= 65535:
+        raise common.UsageError(f"--live-port {args.live_port}: must be a TCP port in "
+                                "[1, 65535]")
+    return f"ws://127.0.0.1:{args.live_port}"
 
 
 def _fault_at(args) -> float:
@@ -285,12 +301,20 @@ def _record(args, cfg: SpindleConfig, log: str, watcher: Watcher) -> float | Non
         monitor = _start(_node(MONITOR, "", f"update_period:={UPDATE_S}",
                                f"window_s:={WINDOW_S}"))
         nodes.append(monitor)
+        watched = [("mcap_recorder", recorder), (MONITOR, monitor)]
+        url = _live_url(args)
+        if url is not None:
+            watched.append(("spindle_live", _start(_node("spindle_live", "",
+                                                         f"port:={args.live_port}"))))
+            nodes.append(watched[-1][1])
+            print(f"live view: open {url} in Foxglove (Open connection → Foxglove WebSocket; "
+                  "layout config/foxglove_layout.json)", flush=True)
         twin = _start(_node("spindle_sim", params_file))
         nodes.append(twin)
         start = time.monotonic()
         limit = STARTUP_TIMEOUT_S + 10.0 * args.duration + 60.0
         while twin.poll() is None and not STOP.is_set():
-            for name, proc in (("mcap_recorder", recorder), (MONITOR, monitor)):
+            for name, proc in watched:
                 if proc.poll() is not None:
                     raise NodeFailure(f"{name} exited with status {proc.returncode} before "
                                       "the twin finished")
@@ -334,6 +358,7 @@ def _main(argv) -> int:
     args = build_parser().parse_args(argv)
     cfg = _configure(args)
     fault_at = _fault_at(args)
+    _live_url(args)
     log = _output_dir(args.out)
     if os.path.exists(log):
         os.remove(log)

@@ -1,5 +1,6 @@
 """Console-script entry points of the nodes (``spindle_sim``, ``mcap_recorder``,
-``mcap_player``, ``spindle_monitor``).
+``mcap_player``, ``spindle_monitor``,
+``spindle_live``).
 
 SIGINT and SIGTERM request a stop (:mod:`.stop_request`) from the moment this module is imported,
 some 25–50 ms after the interpreter starts, while the node module (numpy, rclpy, the compiled
@@ -32,3 +33,7 @@ def mcap_player() -> int:
 
 def spindle_monitor() -> int:
     return _main("spindle_monitor")
+
+
+def spindle_live() -> int:
+    return _main("spindle_live")
