@@ -15,7 +15,6 @@ from __future__ import annotations
 
 import asyncio
 import re
-import socket
 import time
 
 import pytest
@@ -185,9 +184,18 @@ def test_a_fault_set_from_the_client_reaches_the_monitor(live):
             {"name": prefix + "position_deg", "value": 270.0},
             {"name": prefix + "depth", "value": 2.0e-5}])
         reply = await client.until(lambda e: e.op == "parameterValues" and e.body, "values")
-        found = await client.until(
-            lambda e: (s := status_of(client, e, name)) and level(s) == 2 and s,
-            "left ERROR", timeout=60.0)
+        seen = []
+
+        def faulty(e):
+            s = status_of(client, e, name)
+            if s is not None:
+                seen.append(f"{level(s)} {s.message}")
+            return s is not None and level(s) == 2 and s
+
+        try:
+            found = await client.until(faulty, "left ERROR", timeout=60.0)
+        finally:
+            print("left bearing after the fault:", seen[-5:])
         await client.send("setParameters", id="g", parameters=[
             {"name": prefix + "depth", "value": 0.0}])
         await client.close()

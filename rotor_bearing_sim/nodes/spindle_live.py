@@ -26,7 +26,6 @@ from __future__ import annotations
 
 import re
 import threading
-import time
 from collections import defaultdict
 from functools import partial
 from pathlib import Path
@@ -135,7 +134,7 @@ class SpindleLive(StoppableNode):
                                "Foxglove WebSocket)")
         self._discover()
 
-    # --- discovery (executor thread) -----------------------------------------------------------
+    # --- discovery (executor thread) -------------------------------------------------------------
     def _discover(self) -> None:
         for topic, _types in self.get_topic_names_and_types():
             if (topic in self._channels or topic in self._skipped
@@ -292,7 +291,7 @@ class SpindleLive(StoppableNode):
         ros_request = deserialize_message(bytes(request.payload), srv_class.Request)
         return serialize_message(self._call(client, ros_request))
 
-    # --- calls into the steered nodes (the SDK's threads) -----------------------------------------
+    # --- calls into the steered nodes (the SDK's threads) ----------------------------------------
     def _call(self, client, request):
         """The response of a service call, waited for at most CALL_TIMEOUT_S (the executor
         thread takes it); RuntimeError if the service is gone, TimeoutError if late."""
@@ -340,7 +339,7 @@ class SpindleLive(StoppableNode):
             return fg.Parameter(name, value=bytes(v), type=fg.ParameterType.ByteArray)
         return fg.Parameter(name, value=list(v) if not isinstance(v, (bool, int, str)) else v)
 
-    # --- diagnostics ---------------------------------------------------------------------------
+    # --- diagnostics -----------------------------------------------------------------------------
     def _on_diagnostics(self) -> None:
         with self._lock:
             clients = {c for ids in self._subscribers.values() for c in ids}
@@ -367,7 +366,7 @@ class SpindleLive(StoppableNode):
         msg.header.stamp = self.get_clock().now().to_msg()
         self._diag_pub.publish(msg)
 
-    # --- end -----------------------------------------------------------------------------------
+    # --- end -------------------------------------------------------------------------------------
     def stop(self) -> None:
         self._discovery.cancel()
         self._diag.cancel()
