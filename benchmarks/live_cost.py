@@ -5,8 +5,8 @@ run as console scripts; this process is one Foxglove WebSocket client that subsc
 every topic the bridge advertises and reads every message. Printed, over ``--seconds``
 windows: the bridge's CPU (% of one core: its user + system time from /proc/<pid>/stat), the
 bare integrator's CPU at real time (``Simulator.run`` in this process: CPU s per simulated s,
-measured before and after the bridge's window), their ratio (target: at most 1), and what
-the client received.
+measured before and after the bridge's window), their ratio (target: at most 1), what the
+client received, and the bridge's own count of messages forwarded and dropped (whole run).
 
     .venv/bin/python benchmarks/live_cost.py [--seconds 10] [--port 8765]
 """
@@ -131,6 +131,8 @@ def main(argv=None) -> int:
             for proc in (live, twin):
                 proc.terminate()
                 proc.wait(timeout=30)
+            log.seek(0)
+            totals = re.findall(r"forwarded (\d+) messages; (\d+) dropped", log.read())
     after = integrator_cpu(args.seconds / 2)
     wall = wall1 - wall0
     bridge = (cpu1 - cpu0) / wall
@@ -145,6 +147,9 @@ def main(argv=None) -> int:
           + ("  (target missed)" if ratio > TARGET_RATIO else ""))
     print(f"  client received       {(n1 - n0) / wall:6.0f} messages/s, "
           f"{(b1 - b0) / wall / 1e6:.1f} MB/s")
+    if totals:
+        print(f"  bridge, whole run     {totals[-1][0]} messages forwarded, {totals[-1][1]} "
+              "dropped for a client not keeping up")
     return 0
 
 

@@ -34,6 +34,7 @@ from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from rcl_interfaces.msg import ParameterType as RosType
 from rcl_interfaces.srv import GetParameters, ListParameters, SetParameters
 from rclpy.clock import Clock, ClockType
+from rclpy.experimental import EventsExecutor
 from rclpy.parameter import Parameter as RosParameter
 from rclpy.parameter import parameter_value_to_python
 from rclpy.serialization import deserialize_message, serialize_message
@@ -441,7 +442,8 @@ class _Connections:
 
 
 def main(args=None) -> int:
-    return run(NODE_NAME, SpindleLive, args, usage(NODE_NAME, __doc__, PARAMETERS))
+    return run(NODE_NAME, SpindleLive, args, usage(NODE_NAME, __doc__, PARAMETERS),
+               executor=EventsExecutor)
 
 
 if __name__ == "__main__":
