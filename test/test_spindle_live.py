@@ -307,3 +307,38 @@ def test_a_client_that_stops_reading_never_slows_the_twin(live):
     rate = (n1 - n0) / (t1 - t0) / SAMPLE_RATE
     print(f"twin at {rate:.3f}× real time beside a frozen client; {values(dropped)}")
     assert rate > 0.8
+
+
+def test_a_change_made_in_ros_reaches_a_subscribed_client(live, probe):
+    """``ros2 param set`` (here the twin's set_parameters service called from ROS) on a
+    parameter a client subscribed to: the client gets the new value."""
+    from rcl_interfaces.srv import SetParameters
+    from rclpy.parameter import Parameter
+
+    name = "bearings.left.faults.cage_slip"
+    client_ros = probe.node.create_client(SetParameters, "/spindle_sim/set_parameters")
+    assert client_ros.wait_for_service(timeout_sec=30.0)
+
+    def ros_set(value: float) -> None:
+        future = client_ros.call_async(SetParameters.Request(
+            parameters=[Parameter(name, value=value).to_parameter_msg()]))
+        wait_until(future.done, "set_parameters")
+        assert future.result().results[0].successful
+
+    async def session():
+        client = await connected(live)
+        await client.until(lambda e: "/spindle_sim/reset" in client.services, "the twin")
+        await client.send("subscribeParameterUpdates",
+                          parameterNames=[f"/spindle_sim.{name}"])
+        await asyncio.sleep(0.5)
+        ros_set(0.012)
+        update = await client.until(lambda e: e.op == "parameterValues" and e.body, "update")
+        await client.close()
+        return update
+
+    try:
+        update = run(session())
+    finally:
+        ros_set(0.01)
+    assert update["parameters"] == [{"name": f"/spindle_sim.{name}", "type": "float64",
+                                     "value": 0.012}]

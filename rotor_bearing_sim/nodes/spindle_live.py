@@ -13,7 +13,8 @@ Foxglove client subscribes to it.
 Steering: the parameters of the nodes named in ``nodes`` (any namespace) appear in Foxglove's
 parameter panel as ``<node>.<parameter>`` (``/spindle_sim.speed_rpm``); a change goes to the
 node's own set_parameters service, so its checks apply as for ``ros2 param set``, and a refusal
-comes back as an error status carrying the node's reason. Their services (the twin's
+comes back as an error status carrying the node's reason; a change made elsewhere (``ros2
+param set``) reaches the clients subscribed to that parameter. Their services (the twin's
 ``~/reset`` and ``~/pause``) can be called from the Service Call panel (CDR requests).
 
 The server binds to ``host`` (default loopback: only this machine can connect). Every client
@@ -31,6 +32,7 @@ from functools import partial
 from pathlib import Path
 
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+from rcl_interfaces.msg import ParameterEvent
 from rcl_interfaces.msg import ParameterType as RosType
 from rcl_interfaces.srv import GetParameters, ListParameters, SetParameters
 from rclpy.clock import Clock, ClockType
@@ -61,6 +63,7 @@ DIAGNOSTICS_PERIOD_S = 1.0
 QUEUE_DEPTH = 1000
 #: longest wait for a steered node's parameter or service call, s
 CALL_TIMEOUT_S = 5.0
+PARAMETER_EVENTS = "/parameter_events"
 #: the ROS services of every node that Foxglove's parameter panel covers
 PARAMETER_SERVICE_TYPES = frozenset({
     "rcl_interfaces/srv/DescribeParameters", "rcl_interfaces/srv/GetParameterTypes",
@@ -130,6 +133,7 @@ class SpindleLive(StoppableNode):
         steady = Clock(clock_type=ClockType.STEADY_TIME)
         self._discovery = self.create_timer(DISCOVERY_PERIOD_S, self._discover, clock=steady)
         self._diag_pub = self.create_publisher(DiagnosticArray, interface.DIAGNOSTICS, 10)
+        self.create_subscription(ParameterEvent, PARAMETER_EVENTS, self._on_parameter_event, 100)
         self._diag = self.create_timer(DIAGNOSTICS_PERIOD_S, self._on_diagnostics, clock=steady)
         self.get_logger().info(f"Foxglove live view on {self.url} (Foxglove: Open connection → "
                                "Foxglove WebSocket)")
@@ -224,6 +228,14 @@ class SpindleLive(StoppableNode):
         if add:
             self._server.add_services(add)
 
+    def _on_parameter_event(self, event: ParameterEvent) -> None:
+        """A steered node's parameters changed (from Foxglove, ``ros2 param set`` or another
+        node): the new values to the clients subscribed to them."""
+        if event.node in self._steered:
+            self._server.publish_parameter_values([
+                self._foxglove_parameter(parameter_name(event.node, p.name), p.value)
+                for p in (*event.new_parameters, *event.changed_parameters)])
+
     # --- Foxglove listener (the SDK's threads) ---------------------------------------------------
     def on_subscribe(self, client, channel) -> None:
         with self._lock:
@@ -234,7 +246,7 @@ class SpindleLive(StoppableNode):
             self._subscribers[channel.topic].discard(client.id)
 
     def on_parameters_subscribe(self, param_names) -> None:
-        """Updates are published as the SDK sends them after a change from Foxglove."""
+        """Updates are published from the steered nodes' parameter events."""
 
     def on_parameters_unsubscribe(self, param_names) -> None:
         """Nothing to release."""
