@@ -20,8 +20,9 @@ param set``) reaches the clients subscribed to that parameter. Their services (t
 The server binds to ``host`` (default loopback: only this machine can connect). Every client
 has an outbox of ``backlog`` messages: a client that does not keep up loses the oldest, the
 twin never waits for it. /diagnostics (status ``spindle_live: server``, once a second) gives
-the URL, the clients, the messages forwarded and the messages lost to clients whose
-connection was full. A client that disconnects, or whose process dies, is forgotten at once.
+the URL, the clients, the messages forwarded and the messages lost by clients that do not keep
+up (WARN while one stalls; counted from the connections' send queues, as foxglove-sdk drops
+without counting). A client that disconnects, or whose process dies, is forgotten at once.
 """
 from __future__ import annotations
 
@@ -265,7 +266,7 @@ class SpindleLive(StoppableNode):
         by_node: dict[str, list] = defaultdict(list)
         refusals = []
         for p in parameters:
-            where = split_parameter_name(p.name, self._steered)
+            where = split_parameter_name(p.name, tuple(self._steered))
             if where is None:
                 refusals.append(f"{p.name}: unknown parameter (not of a steered node: "
                                 f"{', '.join(sorted(self._steered)) or 'none found yet'})")
@@ -323,7 +324,7 @@ class SpindleLive(StoppableNode):
         wanted: dict[str, list[str]] = defaultdict(list)
         if names:
             for name in names:
-                where = split_parameter_name(name, self._steered)
+                where = split_parameter_name(name, tuple(self._steered))
                 if where is not None:
                     wanted[where[0]].append(where[1])
         else:
