@@ -46,7 +46,7 @@ def test_shipped_files_type_floats_as_floats(name):
     parameter and clash with the node's declaration."""
     for key, value in read_params_file(CONFIG_DIR / name).items():
         parts = key.split(".")
-        spec = (bearing_spec(parts[2]) if parts[0] == "bearings" and len(parts) == 3
+        spec = (bearing_spec(".".join(parts[2:])) if parts[0] == "bearings" and len(parts) >= 3
                 else global_spec(key))
         assert spec is not None, key
         if spec.kind is float:
@@ -180,7 +180,7 @@ def test_unreadable_files_give_one_line(tmp_path, content):
 def test_characteristic_frequencies_ride_along_in_the_config_text_and_are_ignored_on_reading():
     """to_yaml's characteristic_frequencies block (spindle_config) reads back with
     frequencies_from_yaml, and parse_parameters ignores it (derived values); the block is the
-    closed form of CONVENTIONS.md at the operating contact angle α_p."""
+    closed form of docs/conventions.md at the operating contact angle α_p."""
     import math
 
     from rotor_bearing_sim.config import config_from_yaml, frequencies_from_yaml, to_yaml

@@ -1,4 +1,4 @@
-"""Faults of a bearing (CONVENTIONS.md, "Faults and sensors"): spalls, waviness, ball diameter
+"""Faults of a bearing (docs/conventions.md, "Faults and sensors"): spalls, waviness, ball diameter
 deviations and cage slip as frozen dataclasses, their parameters ``bearings.<name>.faults.…``
 (all settable while the twin runs) and their parsing from flat parameters."""
 from __future__ import annotations
@@ -15,7 +15,7 @@ SPALL_PROFILES = ("rectangular", "half_sine")
 
 @dataclass(frozen=True)
 class Spall:
-    """A localized defect (CONVENTIONS.md, "Faults and sensors"): arc ``width`` (m), ``depth``
+    """A localized defect (docs/conventions.md, "Faults and sensors"): arc ``width`` (m), ``depth``
     (m; 0 = none), ``profile`` over the width, width growth ``growth_rate`` (m per simulated
     second) up to ``max_width`` (m; 0 = no limit)."""
 
@@ -131,8 +131,9 @@ FAULT_SPECS: tuple[ParamSpec, ...] = (
           read_only=False)))
 
 
-def bearing_faults(vals: Mapping[str, Any], bearing: str, ball_count: int) -> BearingFaults:
-    """The validated faults of one bearing from the flat values (absent: the defaults)."""
+def bearing_faults(vals: Mapping[str, Any], bearing: str, ball_count: int,
+                   base: BearingFaults = _NO_FAULTS) -> BearingFaults:
+    """The validated faults of one bearing from the flat values (absent: those of ``base``)."""
     key = f"bearings.{bearing}.faults"
 
     def group(cls: type, name: str, default: Any) -> Any:
@@ -141,7 +142,7 @@ def bearing_faults(vals: Mapping[str, Any], bearing: str, ball_count: int) -> Be
 
     kw = {}
     for f in fields(BearingFaults):
-        default = getattr(_NO_FAULTS, f.name)
+        default = getattr(base, f.name)
         kw[f.name] = (group(type(default), f.name, default) if is_dataclass(default)
                       else vals.get(f"{key}.{f.name}", default))
     faults = BearingFaults(**kw)

@@ -89,8 +89,15 @@ class TwinConfig:
     wait_for_subscribers: int = 0
 
 
+#: the embedded default's cage slip (standard deviation of the cage speed, fraction): real
+#: bearings slip by 1-2 % (Randall & Antoni 2011), so that their impacts are not strictly periodic
+DEFAULT_CAGE_SLIP = 0.01
+
+
 def default_bearings() -> tuple[BearingConfig, ...]:
-    return (BearingConfig("left", -0.0875), BearingConfig("right", 0.174))
+    slipping = BearingFaults(cage_slip=DEFAULT_CAGE_SLIP)
+    return (BearingConfig("left", -0.0875, faults=slipping),
+            BearingConfig("right", 0.174, faults=slipping))
 
 
 @dataclass(frozen=True)
