@@ -26,6 +26,7 @@ pytest.importorskip("foxglove")
 SAMPLE_RATE = 25600.0  # samples/s of the shipped default (simulation.sample_rate)
 DURATION_S = 2.0
 FORGET_S = 5.0  # a vanished client is forgotten within this
+STARTUP_S = 300.0  # a twin's first start may compile its kernels (numba cache)
 
 
 def url_of(log) -> str:
@@ -92,7 +93,8 @@ def test_rows_are_every_row_the_twin_published(tmp_path):
             while rows < expected:
                 event = await client.until(lambda e: e.op == "message"
                                            and e.topic == "/mass_center/pose" and e,
-                                           "the twin's rows", timeout=120.0)
+                                           f"the twin's rows ({rows} of {expected})",
+                                           timeout=STARTUP_S)
                 msg = client.decode(event)
                 columns = msg.layout.dim[1].label.split(",")
                 assert columns == ["t", "x", "y", "z", "theta_x", "theta_y"]
