@@ -22,7 +22,7 @@ OUT      ?= demo_output
 # the demo's Foxglove live view (spindle_live on ws://127.0.0.1:$(LIVE_PORT)); empty: none
 LIVE_PORT ?= 8765
 
-.PHONY: setup demo test bench soak reproduce clean constraints
+.PHONY: setup demo test test-fast bench soak reproduce clean constraints
 
 setup: $(STAMP)
 
@@ -52,8 +52,12 @@ constraints:
 demo: $(STAMP)
 	$(BIN)/spindle_demo --duration $(DURATION) --out $(OUT) $(if $(LIVE_PORT),--live-port $(LIVE_PORT))
 
+# every test, the 25 slowest named; test-fast: the quick ones (markers in setup.cfg)
 test: $(STAMP)
-	$(BIN)/python -m pytest -q test
+	$(BIN)/python -m pytest -q --durations=25 test
+
+test-fast: $(STAMP)
+	$(BIN)/python -m pytest -q -m "not (slow or ros or realtime or packaging)" test
 
 bench: $(STAMP)
 	$(BIN)/spindle_bench

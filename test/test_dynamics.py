@@ -96,6 +96,7 @@ print(json.dumps({stat: {k: n for k, f in kernels.items()
 """
 
 
+@pytest.mark.slow
 def test_a_warm_cache_compiles_nothing(tmp_path):
     """A second process finds every kernel it runs in numba's cache (a warm start of ~0.2 s).
     A cached entry taking a function argument missed every time, added a cache entry per
@@ -141,6 +142,7 @@ def test_the_loop_compiled_for_race_spalls_gives_the_general_fault_kernels_run()
 
 
 @pytest.mark.parametrize("model", MODELS)
+@pytest.mark.slow
 def test_derivative_is_the_equation_of_motion(model):
     sim = simulator(*DAMPED, *UNBALANCED, *MODELS[model],
                     "rotor.static_force:=[10.0, 5.0, -3.0, 0.5, -0.2]",
@@ -400,6 +402,7 @@ def relative_difference(q, q_ref) -> np.ndarray:
     return np.abs(q - q_ref).max(axis=0) / np.abs(q_ref).max(axis=0)
 
 
+@pytest.mark.slow
 def test_quasi_linear_is_the_linearisation_of_the_nonlinear_model():
     """K^cg(q) q + D^cg(q) q̇ differs from the ball forces at second order in the motion: the
     relative difference is ~ x/(4 δ_p) (δ_p ≈ 1.9 µm, the preload deformation) and halves
@@ -413,6 +416,7 @@ def test_quasi_linear_is_the_linearisation_of_the_nonlinear_model():
     assert 1.6 <= diffs[0] / diffs[1] <= 2.4, diffs
 
 
+@pytest.mark.slow
 def test_diagonal_coupling_agrees_axially_and_uncouples_the_lateral_motion():
     """K_inc, D_inc: the axial motion under an axial load is the nonlinear one to second
     order; a lateral force moves x alone, while the full K^cg also tilts the rotor (K_15)."""
@@ -426,6 +430,7 @@ def test_diagonal_coupling_agrees_axially_and_uncouples_the_lateral_motion():
     assert 0.174 * np.abs(q_full[:, 4]).max() >= 0.1 * np.abs(q_full[:, 0]).max()
 
 
+@pytest.mark.slow
 def test_every_contact_model_starts_at_rest_in_its_own_equilibrium():
     """initial_state: equilibrium is the static equilibrium of the model that runs: the
     quasi-linear models start at their own rest state K^cg(q) q = F (quasi_linear_equilibrium),
@@ -450,6 +455,7 @@ def cli(name, *args, cwd=REPO):
                           timeout=600)
 
 
+@pytest.mark.slow
 def test_spindle_simulate_writes_the_npz_and_a_json_summary(tmp_path):
     out = tmp_path / "run.npz"
     res = cli("spindle_simulate", "--duration", 0.05, "--sample-rate", 12800,
@@ -475,6 +481,7 @@ def test_spindle_simulate_writes_the_npz_and_a_json_summary(tmp_path):
     np.testing.assert_allclose(data["q"], sim.run(n).q, rtol=0, atol=1e-18)
 
 
+@pytest.mark.slow
 def test_spindle_simulate_text_summary_and_exact_output_name(tmp_path):
     res = cli("spindle_simulate", "--duration", 0.01, "--output", "plain", cwd=tmp_path)
     assert res.returncode == 0, res.stderr
@@ -485,6 +492,7 @@ def test_spindle_simulate_text_summary_and_exact_output_name(tmp_path):
         "q", "qd", "qdd", "t"]
 
 
+@pytest.mark.slow
 def test_spindle_simulate_divergence_is_one_line_and_exit_1(tmp_path):
     out = tmp_path / "run.npz"
     res = cli("spindle_simulate", "--duration", 0.01, "--output", out,
@@ -509,6 +517,7 @@ def test_spindle_simulate_divergence_is_one_line_and_exit_1(tmp_path):
     (["--duration", "1", "-p", "simulation.steps_per_sample:=0"], "simulation.steps_per_sample"),
     (["--duration", "1", "--config", "missing.yaml"], "missing.yaml"),
 ])
+@pytest.mark.slow
 def test_spindle_simulate_bad_input_gives_one_line_and_exit_2(args, names):
     res = cli("spindle_simulate", *args)
     assert res.returncode == 2, res.stderr
@@ -517,6 +526,7 @@ def test_spindle_simulate_bad_input_gives_one_line_and_exit_2(args, names):
     assert names in lines[0] and res.stdout == ""
 
 
+@pytest.mark.slow
 def test_spindle_bench_json():
     res = cli("spindle_bench", "--json", "--duration", 0.02, "--repeat", 2, "--no-cold-start")
     assert res.returncode == 0, res.stderr
