@@ -22,6 +22,7 @@ from foxglove_client import Client
 from ros_harness import Nodes, wait_until
 
 pytest.importorskip("foxglove")
+pytestmark = [pytest.mark.ros, pytest.mark.slow]
 
 SAMPLE_RATE = 25600.0  # samples/s of the shipped default (simulation.sample_rate)
 DURATION_S = 2.0
@@ -278,6 +279,7 @@ def test_100_connects_and_disconnects_then_a_vanished_client_is_forgotten(live):
     assert run(session()) <= FORGET_S
 
 
+@pytest.mark.realtime
 def test_a_client_that_stops_reading_never_slows_the_twin(live):
     """A client takes every topic and stops reading (its socket fills): the twin keeps its
     real-time rate, and the bridge counts the messages that client loses."""
