@@ -38,8 +38,13 @@ MODELS = {
 }
 
 
+#: the paper's model has a cage turning at its kinematic speed: the shipped slip off
+NO_SLIP = ["bearings.left.faults.cage_slip:=0.0", "bearings.right.faults.cage_slip:=0.0"]
+
+
 def simulator(*overrides, path=None, wrench=None) -> Simulator:
-    sim = Simulator(load_config(path, list(overrides)))
+    """The grinding spindle (or ``path``) without cage slip, with ``overrides``."""
+    sim = Simulator(load_config(path, [*(NO_SLIP if path is None else ()), *overrides]))
     if wrench is not None:
         sim.wrench = wrench
     return sim

@@ -22,6 +22,7 @@ from rotor_bearing_sim.config import (
     GLOBAL_SPECS,
     SENSOR_SPECS,
     AccelerometerConfig,
+    BearingFaults,
     config_from_yaml,
     frequencies_from_yaml,
     load_config,
@@ -110,6 +111,7 @@ def test_fault_summary_states_each_kind():
         "bearings.left.faults.inner_race.growth_rate:=1.0e-4",
         "bearings.left.faults.inner_race.max_width:=0.002",
         "bearings.left.faults.inner_race.profile:=half_sine",
+        "bearings.left.faults.cage_slip:=0.0",
         "bearings.right.faults.ball.depth:=5.0e-6", "bearings.right.faults.ball.index:=3",
         "bearings.right.faults.inner_waviness.orders:=[15, 17]",
         "bearings.right.faults.inner_waviness.amplitudes:=[1.0e-6, -2.0e-6]",
@@ -125,7 +127,8 @@ def test_fault_summary_states_each_kind():
     assert fault_summary(right) == (
         "ball 3 spall 1 mm × 5 µm; inner-race waviness orders 15, 17, amplitude up to 2 µm; "
         "ball diameter std 0.5 µm; cage slip 1.5 %")
-    assert fault_summary(load_config().bearings[0].faults) == ""
+    assert fault_summary(BearingFaults()) == ""
+    assert fault_summary(BearingFaults(cage_slip=0.01)) == "cage slip 1 %"
 
 
 def _table(title_words: str) -> str:
