@@ -15,6 +15,8 @@ from typing import Any, Mapping
 
 import yaml
 
+from .safe_yaml import LimitedLoader
+
 #: parameters every ROS 2 node has; accepted and ignored by the schemas
 ROS_BUILTIN_PARAMETERS = ("use_sim_time", "start_type_description_service")
 
@@ -28,9 +30,10 @@ class ConfigError(ValueError):
     """A parameter is missing, of the wrong type or out of range. The message names it."""
 
 
-class _Loader(yaml.SafeLoader):
+class _Loader(LimitedLoader):
     """YAML 1.1 loader that reads scalars as the ROS 2 parameter parser does: ``18e-6`` is a
-    number, a bare ``y``/``Y`` is true and ``n``/``N`` false."""
+    number, a bare ``y``/``Y`` is true and ``n``/``N`` false; within the limits of
+    :mod:`rotor_bearing_sim.safe_yaml`."""
 
     bool_values = {**yaml.SafeLoader.bool_values, "y": True, "n": False}
 

@@ -16,10 +16,13 @@ import time
 from typing import Any, Callable, Mapping, Sequence
 
 import rclpy
+from rcl_interfaces.msg import SetParametersResult
 from rclpy.duration import Duration
+from rclpy.exceptions import ParameterNotDeclaredException
 from rclpy.executors import Executor, ExternalShutdownException, SingleThreadedExecutor
 from rclpy.impl.implementation_singleton import rclpy_implementation as _rclpy
 from rclpy.node import Node
+from rclpy.parameter import Parameter
 from rclpy.qos import ReliabilityPolicy
 from rclpy.signals import SignalHandlerOptions
 from rclpy.utilities import remove_ros_args
@@ -52,12 +55,59 @@ def wait_for_acks(publishers, logger, timeout_s: float = ACK_TIMEOUT_S) -> None:
                        f"{timeout_s:g} s (gone, or too slow): " + ", ".join(missing))
 
 
+def parameter_from_message(msg) -> Parameter:
+    """An ``rcl_interfaces/Parameter`` message as a Parameter; ConfigError (naming it) for an
+    empty name or a value type that is none of ROS 2's."""
+    if not msg.name:
+        raise ConfigError("a parameter name must not be empty")
+    try:
+        return Parameter.from_parameter_msg(msg)
+    except ValueError:
+        raise ConfigError(f"parameter '{msg.name}': {msg.value.type} is not a parameter "
+                          "type (rcl_interfaces/ParameterType)") from None
+
+
 class StoppableNode(Node):
     """A node :func:`run` can drive. ``finished`` ends the spin loop; ``stop`` then cancels its
-    timers, ``drain`` takes the messages already received, and ``close`` runs last."""
+    timers, ``drain`` takes the messages already received, and ``close`` runs last.
+
+    Its set_parameters and set_parameters_atomically services answer whatever a client sends:
+    a message rclpy cannot read (an unknown value type, an empty name) or a change a callback
+    fails on is refused with the reason, and the node stays up."""
 
     finished = False
     _specs: Mapping[str, ParamSpec] = {}
+
+    def __init__(self, *args, **kwargs):
+        super().__init__(*args, **kwargs)
+        rclpy_service = getattr(self, "_parameter_service", None)
+        if rclpy_service is not None:
+            guarded = {rclpy_service._set_parameters_callback: self._set_service,
+                       rclpy_service._set_parameters_atomically_callback:
+                           self._set_atomically_service}
+            for service in self.services:
+                service.callback = guarded.get(service.callback, service.callback)
+
+    def _set_service(self, request, response):
+        response.results = [self._set_from_messages([p]) for p in request.parameters]
+        return response
+
+    def _set_atomically_service(self, request, response):
+        response.result = self._set_from_messages(request.parameters)
+        return response
+
+    def _set_from_messages(self, messages) -> SetParametersResult:
+        """One atomic change from a client's messages; a refusal with the reason for what
+        cannot be read or applied."""
+        try:
+            return self.set_parameters_atomically([parameter_from_message(m)
+                                                   for m in messages])
+        except (ConfigError, ParameterNotDeclaredException) as e:
+            return SetParametersResult(successful=False, reason=str(e))
+        except Exception as e:  # noqa: BLE001 - a client's request never stops the node
+            reason = f"refused: {type(e).__name__}: {' '.join(str(e).split())}"
+            self.get_logger().error(f"parameter change {[m.name for m in messages]} {reason}")
+            return SetParametersResult(successful=False, reason=reason)
 
     def declare_schema(self, specs: Sequence[ParamSpec], shared: frozenset[str] = frozenset(),
                        unknown: Callable[[str, Any], None] | None = None,

@@ -32,6 +32,7 @@ from mcap.records import Channel, Chunk, ChunkIndex, Footer, McapRecord, Message
 from mcap.stream_reader import CRCValidationError, breakup_chunk, get_chunk_data_stream
 from mcap.writer import MCAP0_MAGIC
 
+from .. import safe_yaml
 from .ros2_mcap import QOS_KEY, Qos, parse_qos_profiles
 
 _HEAD = struct.Struct("<BQ")  # a record's opcode and length
@@ -105,11 +106,12 @@ def recording_files(path: str | Path) -> list[Path]:
     meta = path / "metadata.yaml"
     if meta.is_file():
         try:
-            doc = yaml.safe_load(meta.read_text(encoding="utf-8")) or {}
+            doc = safe_yaml.load(meta.read_text(encoding="utf-8"))
         except (OSError, ValueError, yaml.YAMLError) as e:
             raise RecordingError(f"{meta}: unreadable ({type(e).__name__})") from None
-        info = doc.get("rosbag2_bagfile_information", {}) if isinstance(doc, dict) else {}
-        files = [path / Path(str(p)).name for p in info.get("relative_file_paths", ())]
+        info = doc.get("rosbag2_bagfile_information") if isinstance(doc, dict) else None
+        paths = info.get("relative_file_paths") if isinstance(info, dict) else None
+        files = [path / Path(str(p)).name for p in paths] if isinstance(paths, list) else []
         if files and all(f.is_file() for f in files):
             return files
     files = sorted(path.glob("*.mcap"), key=_split_number)

@@ -22,7 +22,7 @@ from functools import lru_cache
 from pathlib import Path
 from typing import Any, Iterable, Mapping, Sequence
 
-import yaml
+from .. import safe_yaml
 
 PROFILE = "ros2"
 MESSAGE_ENCODING = "cdr"
@@ -215,8 +215,9 @@ def parse_qos_profiles(text: str) -> list[Qos]:
     """Read an ``offered_qos_profiles`` string (any rosbag2 metadata version)."""
     if not text or not text.strip():
         return []
-    items = yaml.safe_load(text)
-    return [Qos.from_dict(d) for d in items or () if isinstance(d, Mapping)]
+    items = safe_yaml.load(text)
+    return [Qos.from_dict(d) for d in items if isinstance(d, Mapping)] \
+        if isinstance(items, list) else []
 
 
 # --- bag metadata --------------------------------------------------------------------------------
