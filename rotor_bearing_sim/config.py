@@ -759,18 +759,28 @@ def to_yaml(cfg: SpindleConfig, node_name: str = NODE_NAME,
 
 def frequencies_from_yaml(text: str, node_name: str = NODE_NAME) -> dict[str, dict[str, float]]:
     """The ``characteristic_frequencies`` of a :func:`to_yaml` text ({bearing: {key: value}},
-    keys :data:`FREQUENCY_KEYS`; {} if it has none). ConfigError if the text is not one."""
+    keys :data:`FREQUENCY_KEYS`; {} if it has none). ConfigError if the text is not one, or a
+    bearing's entry lacks a key or has a value that is not a number."""
     try:
         doc = load_yaml(text)
     except yaml.YAMLError as e:
-        raise ConfigError(f"configuration text is not valid YAML: {e}") from None
+        raise ConfigError(f"configuration text is not valid YAML: {schema.yaml_reason(e)}") \
+            from None
     flat = params_from_document(doc, "configuration text", node_name)
     out: dict[str, dict[str, float]] = {}
     for name, value in flat.items():
         if name.startswith(FREQUENCIES_PREFIX + "."):
             bearing, _, key = name[len(FREQUENCIES_PREFIX) + 1:].rpartition(".")
             if key in FREQUENCY_KEYS:
+                if isinstance(value, bool) or not isinstance(value, (int, float)):
+                    raise ConfigError(f"configuration text: '{name}' = {value!r:.40}: must be "
+                                      "a number")
                 out.setdefault(bearing, {})[key] = float(value)
+    for bearing, block in out.items():
+        missing = [k for k in FREQUENCY_KEYS if k not in block]
+        if missing:
+            raise ConfigError(f"configuration text: '{FREQUENCIES_PREFIX}.{bearing}' lacks "
+                              f"{', '.join(missing)}")
     return out
 
 
@@ -779,7 +789,8 @@ def config_from_yaml(text: str, node_name: str = NODE_NAME) -> SpindleConfig:
     try:
         doc = load_yaml(text)
     except yaml.YAMLError as e:
-        raise ConfigError(f"configuration text is not valid YAML: {e}") from None
+        raise ConfigError(f"configuration text is not valid YAML: {schema.yaml_reason(e)}") \
+            from None
     return parse_parameters(params_from_document(doc, "configuration text", node_name))
 
 

@@ -221,7 +221,16 @@ def analyse(log: McapLog | str | os.PathLike, *, topic: str | None = None,
                         f"for {cfg.speed_rpm:g} rpm")
     blocks, source = _frequencies(log, table.topic, int(log_ns[0]), cfg)
     where = _sensor_bearings(cfg, columns, bearing)
-    freqs = {b: fault_frequencies(blocks[b]) for b in dict.fromkeys(where.values())}
+    freqs = {}
+    for b in dict.fromkeys(where.values()):
+        if b not in blocks:
+            raise LogError(f"recorded spindle_config: no characteristic_frequencies.{b} (it "
+                           f"gives {', '.join(blocks) or 'none'})")
+        try:
+            freqs[b] = fault_frequencies(blocks[b])
+        except ValueError as e:
+            raise LogError(f"recorded spindle_config: characteristic_frequencies.{b}: {e}") \
+                from None
     f_c = min(f.f_c for f in freqs.values())
     if n < RESOLVED_CAGE_BINS * rate / f_c:
         raise LogError(f"window [{lo:g}, {hi:g}] s is too short: its resolution {rate / n:.3g} "

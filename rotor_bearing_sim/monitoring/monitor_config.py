@@ -207,7 +207,7 @@ def bearings_from_spindle_config(text: str) -> list[BearingInput]:
             try:
                 freqs = FaultFrequencies(given["f_s"], given["f_c"], given["bpfo"],
                                          given["bpfi"], given["bsf"])
-            except (KeyError, ValueError) as e:
+            except ValueError as e:
                 out.append(BearingInput(b.name, columns, None, "spindle_config: "
                                         f"characteristic_frequencies.{b.name}: {e}"))
             else:
