@@ -99,7 +99,7 @@ GLOBAL_SPECS: tuple[ParamSpec, ...] = (
     _P("faults.seed", int, 0, "", "seed of the random fault quantities (ball diameters from "
        "ball_diameter_std, cage slip) and of the accelerometer noise", 0, 2 ** 31 - 1),
     _P("bearings.names", list, ["left", "right"], "", "bearing names; each has "
-       "bearings.<name>.<field> parameters"),
+       "bearings.<name>.<field> parameters", reserved=("names",)),
 )
 
 BEARING_SPECS: tuple[ParamSpec, ...] = (
@@ -360,7 +360,7 @@ SENSOR_SPECS: tuple[ParamSpec, ...] = (
 SENSOR_NAMES_SPEC = _P(f"{SENSOR_PREFIX}.names", list, None, "", "housing accelerometer "
                        f"names; each has {SENSOR_PREFIX}.<name>.<field> parameters (default: "
                        "<bearing>_x and <bearing>_y for every bearing)", forbid=".,",
-                       noun="sensor names")
+                       noun="sensor names", reserved=("names", "t"))
 
 
 def default_accelerometers(bearing_names: Sequence[str]) -> tuple[AccelerometerConfig, ...]:

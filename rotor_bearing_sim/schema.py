@@ -69,8 +69,9 @@ class ParamSpec:
     ``kind`` is float, int, bool, str or list. A str with ``choices`` is one of them, without
     any string. A list with ``length`` holds that many numbers (each within ±``high``); a list
     without holds distinct non-empty strings containing none of the characters ``forbid`` (by
-    default '.', the separator of dotted parameter names). Numbers lie in [low, high] (``(`` if
-    ``low_open``; None: unbounded); non-finite numbers are always refused.
+    default '.', the separator of dotted parameter names) and none of ``reserved``. Numbers lie
+    in [low, high] (``(`` if ``low_open``; None: unbounded); non-finite numbers are always
+    refused.
     """
 
     name: str
@@ -86,6 +87,7 @@ class ParamSpec:
     low_open: bool = False  # low bound excluded
     forbid: str = "."  # characters a string of a list of strings may not contain
     noun: str = "names"  # what a list of strings holds, for the error message
+    reserved: tuple[str, ...] = ()  # strings a list of strings may not hold (names in use)
 
     def allowed(self) -> str:
         if self.choices:
@@ -195,6 +197,10 @@ def check(spec: ParamSpec, name: str, value: Any) -> Any:
                     else ""))
             if len(set(value)) != len(value):
                 raise bad(f"{spec.noun} repeat")
+            taken = [v for v in value if v in spec.reserved]
+            if taken:
+                raise bad(f"{taken[0]!r} is taken: {spec.noun} may not be "
+                          + " or ".join(repr(r) for r in spec.reserved))
             return tuple(value)
         if len(value) != spec.length or not all(
                 isinstance(v, (int, float)) and not isinstance(v, bool) for v in value):

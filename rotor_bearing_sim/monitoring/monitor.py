@@ -56,6 +56,8 @@ INDICATOR_COLUMNS = ("t", "rms", "peak", "crest", "kurtosis", "band_lo_hz", "ban
 _JUMP = 0.5
 #: how unevenly the samples of a block may be spaced, relative to their mean spacing
 _UNEVEN = 0.01
+#: most samples a sensor's window holds (memory: 8 bytes each): a faster rate is refused
+MAX_WINDOW_SAMPLES = 1 << 24
 #: the automatic top of the published envelope spectrum, × the highest fault band
 _SPECTRUM_TOP = 1.2
 #: a change of the raw signal since a sensor's band was chosen that chooses it anew: RMS by
@@ -271,6 +273,10 @@ class Monitor:
         else:  # one sample and nothing before it: no rate yet
             self._received, self._t_last, self._columns = now, float(t[-1]), columns
             return
+        if self.config.window_s > MAX_WINDOW_SAMPLES * dt:
+            self.reject(f"sample rate {1.0 / dt:.6g} Hz: a window of {self.config.window_s:g} s "
+                        f"would hold more than {MAX_WINDOW_SAMPLES} samples", now)
+            return
         if self._fs is None or abs(1.0 / dt - self._fs) > 1e-6 * self._fs:
             self._set_rate(1.0 / dt)
         elif self._t_last is not None and abs(t[0] - self._t_last - dt) > _JUMP * dt:
@@ -365,6 +371,10 @@ class Monitor:
             return SensorResult(name, bearing.name, problems=(Problem(
                 f"non-finite:{name}", f"{name}: {bad} samples NaN or infinite in the last "
                 f"{self.config.window_s:g} s"),))
+        if np.ptp(x) == 0.0:
+            return SensorResult(name, bearing.name, problems=(Problem(
+                f"constant:{name}", f"{name}: constant {x[0]:g} over the last "
+                f"{self.config.window_s:g} s (a dead or disconnected sensor?)"),))
         due = (self._updates + self._phase[name]) % self.config.band_updates == 0
         before = self._chosen_on.get(name)
         if not due and before is not None:

@@ -37,8 +37,7 @@ PARAMETERS: tuple[ParamSpec, ...] = (
     ParamSpec("config_topic", str, "spindle_config", "", "the twin's configuration (latched "
               "std_msgs/String): bearings, sensor → bearing map, fault frequencies; not read "
               "when bearings.names is given"),
-    ParamSpec("update_period", float, 1.0, "s", "an assessment this often", 0.0, 3600.0,
-              low_open=True),
+    ParamSpec("update_period", float, 1.0, "s", "an assessment this often", 0.01, 3600.0),
     ParamSpec("window_s", float, 2.0, "s", "length of the signal analysed at each update",
               0.0, 3600.0, low_open=True),
     ParamSpec("band_updates", int, 16, "", "each sensor's demodulation band is chosen anew by "
@@ -57,7 +56,8 @@ PARAMETERS: tuple[ParamSpec, ...] = (
               "up to this frequency; 0 = 1.2 × the highest fault band", 0.0, 1e7),
     ParamSpec("bearings.names", list, None, "", "bearings given by parameters "
               "(bearings.<name>.columns and fault orders, at speed_rpm) for a sensor topic "
-              "without spindle_config; not given = the bearings of spindle_config"),
+              "without spindle_config; not given = the bearings of spindle_config",
+              reserved=("names",)),
     ParamSpec("speed_rpm", float, 0.0, "rpm", "shaft speed of the bearings given by "
               "parameters (settable while running); 0 = stopped, nothing analysed", 0.0, 1e6,
               read_only=False),
@@ -169,7 +169,14 @@ def parse(values: Mapping[str, Any]) -> MonitorConfig:
                      for n in (get("bearings.names") or ()))
     if bearings:
         known = {c for b in bearings for c in b.columns}
+        owner: dict[str, str] = {}
         for b in bearings:
+            shared = [c for c in b.columns if c in owner]
+            if shared:
+                raise ConfigError(f"parameter 'bearings.{b.name}.columns' = {list(b.columns)!r}"
+                                  f": {shared[0]!r} is already a column of bearing "
+                                  f"{owner[shared[0]]!r} (a column is analysed for one bearing)")
+            owner.update(dict.fromkeys(b.columns, b.name))
             if "t" in b.columns:
                 raise ConfigError(f"parameter 'bearings.{b.name}.columns' = {list(b.columns)!r}"
                                   ": must name sensor columns, not the time column t")

@@ -17,6 +17,7 @@ from __future__ import annotations
 import threading
 import time
 
+from rclpy.exceptions import InvalidTopicNameException
 from rclpy.qos import DurabilityPolicy, QoSProfile
 from rosgraph_msgs.msg import Clock
 
@@ -99,12 +100,12 @@ class McapPlayer(StoppableNode):
                 continue
             try:
                 msg_class = message_type(topic.type)
+                publishers[name] = self.create_publisher(msg_class, name, publisher_qos(
+                    topic.offered_qos, QUEUE_DEPTH))
             except LookupError as e:
                 self.get_logger().warning(f"{name}: not played: {e}")
-                continue
-            publishers[name] = self.create_publisher(msg_class, name,
-                                                     publisher_qos(topic.offered_qos,
-                                                                   QUEUE_DEPTH))
+            except InvalidTopicNameException:
+                self.get_logger().warning(f"{name!r}: not played: not a valid ROS 2 topic name")
         return publishers
 
     # --- playback --------------------------------------------------------------------------------
@@ -121,6 +122,10 @@ class McapPlayer(StoppableNode):
                 if self._offset_ns:
                     self._publish_latched_before(start)
                 if not self._play_from(start) or not self._loop:
+                    return
+                if self._last_played == start:  # a pass of no time would loop at once
+                    self.get_logger().warning("loop: the messages played share one log "
+                                              "time (a span of 0 s): played once")
                     return
         except RecordingError as e:  # the file changed since it was checked
             self.get_logger().error(f"playback stopped: {e}")
@@ -153,7 +158,9 @@ class McapPlayer(StoppableNode):
         """One pass from ``start`` (log time, ns); False if halted."""
         t0 = time.monotonic()
         self._next_tick = t0
+        self._last_played = start
         for log_time, topic, data in self._reader.messages(self._outputs, start_ns=start):
+            self._last_played = log_time
             if not self._sleep_until(t0 + (log_time - start) * 1e-9 / self._rate, t0, start):
                 return False
             self._outputs[topic].publish(data)

@@ -38,6 +38,7 @@ import numpy as np
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from rcl_interfaces.msg import SetParametersResult
 from rclpy.clock import Clock, ClockType
+from rclpy.exceptions import InvalidTopicNameException
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from std_msgs.msg import Float64MultiArray, String
 
@@ -47,7 +48,7 @@ from ..monitoring.monitor import INDICATOR_COLUMNS, STALE, Monitor, Update, indi
 from ..monitoring.monitor_config import BEARING_SPECS, PARAMETERS, bearing_specs, parse
 from ..schema import check, coerce
 from . import parameters
-from .runtime import StoppableNode, run, usage
+from .runtime import StoppableNode, bad_parameter, run, usage
 
 NODE_NAME = "spindle_monitor"
 #: diagnostic level of each status
@@ -78,11 +79,11 @@ class SpindleMonitorNode(StoppableNode):
         self.monitor = Monitor(self.config)
         self._logged: dict[str, float] = {}  # problem key → when it was last logged
         self._levels: dict[str, str] = {}  # bearing → the level last published
-        self.create_subscription(Float64MultiArray, self.config.topic, self._on_samples,
-                                 SAMPLES)
+        self._subscribe("topic", Float64MultiArray, self.config.topic, self._on_samples,
+                        SAMPLES)
         if not self.config.bearings:
-            self.create_subscription(String, self.config.config_topic, self._on_config,
-                                     LATCHED)
+            self._subscribe("config_topic", String, self.config.config_topic, self._on_config,
+                            LATCHED)
         self._indicators = self.create_publisher(Float64MultiArray, interface.MONITOR_INDICATORS,
                                                  10)
         self._spectrum = self.create_publisher(Float64MultiArray, interface.ENVELOPE_SPECTRUM,
@@ -99,6 +100,14 @@ class SpindleMonitorNode(StoppableNode):
             f"), {where}: the last {self.config.window_s:g} s every "
             f"{self.config.update_period:g} s")
 
+    def _subscribe(self, parameter: str, msg_type, topic: str, callback, qos) -> None:
+        try:
+            self.create_subscription(msg_type, topic, callback, qos)
+        except (InvalidTopicNameException, ValueError) as e:
+            reason = " ".join(str(e).split("\n")[0].split()).rstrip(":")
+            raise bad_parameter(parameter, topic, f"a valid ROS 2 topic name ({reason})") \
+                from None
+
     # --- inputs ------------------------------------------------------------------------------
     def _on_samples(self, msg: Float64MultiArray) -> None:
         now = time.monotonic()
@@ -114,6 +123,14 @@ class SpindleMonitorNode(StoppableNode):
         self._log_events()
 
     def _on_set_parameters(self, params) -> SetParametersResult:
+        """speed_rpm applies to the bearings given by parameters; with those of
+        spindle_config (which carries the speed) a change is refused."""
+        for p in params:
+            if p.name == "speed_rpm" and not self.config.bearings:
+                return SetParametersResult(successful=False, reason=(
+                    f"parameter 'speed_rpm': the bearings and their frequencies come from "
+                    f"{self.config.config_topic}, which gives the speed; speed_rpm applies "
+                    "to bearings given by parameters (bearings.names)"))
         for p in params:
             if p.name == "speed_rpm":
                 self.monitor.set_speed(float(p.value))

@@ -195,8 +195,13 @@ def _duration(ns: int) -> dict[str, int]:
 def _ns(d: Any) -> int:
     if not isinstance(d, Mapping):
         return 0
-    sec, nsec = int(d.get("sec", 0)), int(d.get("nsec", 0))
-    return INFINITE_NS if (sec, nsec) in _FOXY_INFINITE else sec * 10**9 + nsec
+    sec, nsec = d.get("sec", 0), d.get("nsec", 0)
+    if (sec, nsec) in _FOXY_INFINITE:
+        return INFINITE_NS
+    ns = float(sec) * 1e9 + float(nsec)  # ValueError, TypeError: not numbers
+    if not ns >= 0.0:
+        raise ValueError(f"duration {d!r}: negative or not a number")
+    return INFINITE_NS if ns >= INFINITE_NS else int(sec) * 10**9 + int(nsec)
 
 
 def _policy(value: Any, names: Sequence[str]) -> str:
