@@ -21,7 +21,7 @@ from typing import Sequence
 from ..dataset.build import OutputError, build
 from ..dataset.cases import expand
 from ..dataset.schedulers import SchedulerError
-from ..dataset.study import read_study, shipped_studies, study_file
+from ..dataset.study import CASES_LIMIT, MAX_CASES, read_study, shipped_studies, study_file
 from .common import UsageError, parser, run, sample_count
 
 PROG = "spindle_dataset"
@@ -45,6 +45,9 @@ def build_parser() -> argparse.ArgumentParser:
                    "(tcp://HOST:PORT) instead of the local pool")
     p.add_argument("--resume", action="store_true", help="continue an interrupted run in "
                    "DIR: compute only the cases without a result")
+    p.add_argument("--max-cases", type=int, default=MAX_CASES, metavar="N",
+                   help=f"refuse a study of more cases (default {MAX_CASES}, at most "
+                        f"{CASES_LIMIT}: every case is built before the first runs)")
     p.add_argument("--format", choices=("hdf5", "mcap"), default="hdf5",
                    help="per-case files: HDF5 arrays (default) or rosbag2-style MCAP "
                         "recordings for mcap_player")
@@ -53,6 +56,8 @@ def build_parser() -> argparse.ArgumentParser:
 
 def _main(argv) -> int:
     args = build_parser().parse_args(argv)
+    if not 1 <= args.max_cases <= CASES_LIMIT:
+        raise UsageError(f"--max-cases {args.max_cases}: must be in [1, {CASES_LIMIT}]")
     if args.workers < 1:
         raise UsageError(f"--workers {args.workers}: must be at least 1")
     if args.scheduler is not None and not SCHEDULER.match(args.scheduler):
@@ -66,7 +71,7 @@ def _main(argv) -> int:
         raise UsageError(f"needs the dataset extra (pip install 'rotor_bearing_sim[dataset]'): "
                          f"no module {', '.join(missing)}")
     path = study_file(args.study)
-    study = read_study(path)
+    study = read_study(path, args.max_cases)
     cases = expand(study, f"study file '{path}'")
     rate = max(c.config.simulation.sample_rate for c in cases)
     # per sample of one case: t, the accelerometers and the recorded signals, twice (batches

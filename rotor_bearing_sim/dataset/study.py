@@ -36,8 +36,13 @@ SIGNALS = ("accelerometers", "pose", "acceleration", "bearing_loads", "stiffness
 KEYS = ("base", "duration", "settle", "sample_rate", "signals", "fixed", "vary", "random",
         "seed")
 RANDOM_KEYS = ("count", "seed", "ranges")
-#: the most cases one study may expand to
-MAX_CASES = 1_000_000
+#: the most cases a study may expand to unless a larger bound is asked for (``max_cases``:
+#: each case's configuration is built and held before the first one runs)
+MAX_CASES = 10_000
+#: the most cases any study may expand to
+CASES_LIMIT = 1_000_000
+#: the longest ``settle`` (s): it is simulated and thrown away, case by case
+MAX_SETTLE_S = 100.0
 SEED_PARAMETER = "faults.seed"
 #: the shipped studies' folder, below each shipped configurations' folder
 STUDIES = "studies"
@@ -73,8 +78,14 @@ class Study:
     seed: int = 0
 
     def canonical(self) -> dict[str, Any]:
-        """The study as plain data (what decides its cases), for comparing two studies."""
-        return asdict(self)
+        """The study as plain data (what decides its cases), for comparing two studies. The
+        order of ``vary`` and ``random.ranges`` orders the cases: they are lists of
+        [name, values] pairs, which keep it whoever sorts the mappings' keys."""
+        plain = asdict(self)
+        plain["vary"] = [[name, list(values)] for name, values in self.vary.items()]
+        plain["random"]["ranges"] = [[name, list(bounds)]
+                                     for name, bounds in self.random.ranges.items()]
+        return plain
 
 
 def _number(where: str, value: Any, low: float = 0.0, low_open: bool = True) -> float:
@@ -139,7 +150,7 @@ def _random(where: str, value: Any, check: _Checker) -> RandomDraws:
     if unknown:
         raise StudyError(f"{where}: random.{unknown[0]}: unknown key (the keys are "
                          f"{', '.join(RANDOM_KEYS)})")
-    count = _integer(f"{where}: random.count", doc.get("count", 1), 1, MAX_CASES)
+    count = _integer(f"{where}: random.count", doc.get("count", 1), 1, CASES_LIMIT)
     seed = _integer(f"{where}: random.seed", doc.get("seed", 0), 0, 2 ** 63 - 1)
     ranges = {}
     for name, bounds in _mapping(f"{where}: random.ranges", doc.get("ranges")).items():
@@ -157,9 +168,10 @@ def _random(where: str, value: Any, check: _Checker) -> RandomDraws:
     return RandomDraws(count, seed, ranges)
 
 
-def parse_study(doc: Any, where: str, folder: str = ".") -> Study:
+def parse_study(doc: Any, where: str, folder: str = ".", max_cases: int = MAX_CASES) -> Study:
     """A :class:`Study` from a parsed study document; ``where`` names it in errors, ``folder``
-    is where a relative ``base`` file is looked for. StudyError names a bad field."""
+    is where a relative ``base`` file is looked for. StudyError names a bad field, or the
+    case count (counted, not expanded) if it exceeds ``max_cases``."""
     if not isinstance(doc, Mapping):
         raise StudyError(f"{where}: must be a mapping with the keys {', '.join(KEYS)}")
     unknown = sorted(str(k) for k in doc if k not in KEYS)
@@ -169,6 +181,9 @@ def parse_study(doc: Any, where: str, folder: str = ".") -> Study:
         raise StudyError(f"{where}: duration: missing (simulated seconds recorded per case)")
     duration = _number(f"{where}: duration", doc["duration"])
     settle = _number(f"{where}: settle", doc.get("settle", 0.0), low_open=False)
+    if settle > MAX_SETTLE_S:
+        raise StudyError(f"{where}: settle = {settle:g}: at most {MAX_SETTLE_S:g} s (simulated "
+                         "and discarded before each case)")
     base_file, base = _base(where, folder, doc.get("base"))
     signals = doc.get("signals", ["accelerometers"])
     if not isinstance(signals, list) or not signals:
@@ -207,8 +222,10 @@ def parse_study(doc: Any, where: str, folder: str = ".") -> Study:
     study = Study(duration, tuple(signals), settle, base_file, dict(base), fixed, vary, draws,
                   seed)
     n = case_count(study)
-    if n > MAX_CASES:
-        raise StudyError(f"{where}: vary, random.count: {n} cases, more than {MAX_CASES}")
+    if n > max_cases:
+        raise StudyError(f"{where}: vary, random.count: {n} cases, more than {max_cases}"
+                         + (f" (allow up to {CASES_LIMIT} with --max-cases)"
+                            if max_cases < CASES_LIMIT and n <= CASES_LIMIT else ""))
     return study
 
 
@@ -220,15 +237,15 @@ def case_count(study: Study) -> int:
     return n
 
 
-def read_study(path: str | os.PathLike) -> Study:
-    """The study in the YAML file ``path``; StudyError (one line) if it cannot be read or a
-    field is bad."""
+def read_study(path: str | os.PathLike, max_cases: int = MAX_CASES) -> Study:
+    """The study in the YAML file ``path`` (at most ``max_cases`` cases); StudyError (one
+    line) if it cannot be read or a field is bad."""
     where = f"study file '{path}'"
     try:
         doc = load_params_document(path, "study file")
     except ConfigError as e:
         raise StudyError(str(e)) from None
-    return parse_study(doc, where, os.path.dirname(os.path.abspath(path)))
+    return parse_study(doc, where, os.path.dirname(os.path.abspath(path)), max_cases)
 
 
 def study_file(name: str) -> str:

@@ -97,7 +97,7 @@ from ..model import EquilibriumError
 from ..model.dynamics import DivergenceError, Simulator
 from ..schema import ConfigError, coerce
 from . import parameters
-from .runtime import StoppableNode, run, usage, wait_for_acks
+from .runtime import StoppableNode, bad_parameter, run, usage, wait_for_acks
 
 #: samples per Simulator.run call (≈ 7 ms at the default); the deadline is checked between calls
 BATCH_SAMPLES = 4096
@@ -140,6 +140,9 @@ class SpindleSimNode(StoppableNode):
         self._sim.matrices()
         twin = self.config.twin
         self._end_index = round(twin.max_duration * self._sim.sample_rate)  # 0: no end
+        if twin.max_duration > 0.0 and self._end_index < 1:
+            raise bad_parameter("max_duration", twin.max_duration, "0 (no end) or at least "
+                                f"one sample period, {1.0 / self._sim.sample_rate:g} s")
 
         # the sample arrays: message (refilled each tick) and (t, values) of a batch of samples
         self._samples = {
