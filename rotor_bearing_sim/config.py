@@ -11,6 +11,7 @@ The defaults are the embedded grinding spindle of the paper's Table 6 (also ship
 """
 from __future__ import annotations
 
+import cmath
 import math
 import os
 import sysconfig
@@ -353,7 +354,7 @@ SENSOR_SPECS: tuple[ParamSpec, ...] = (
        0.0, 1e6, low_open=True),
     _P("damping_ratio", float, _SENSOR.damping_ratio, "", "housing damping ratio ζ_h", 0.0,
        10.0, low_open=True),
-    _P("mass", float, _SENSOR.mass, "kg", "housing modal mass m_h", 0.0, 1e5, low_open=True),
+    _P("mass", float, _SENSOR.mass, "kg", "housing modal mass m_h", 1e-6, 1e5),
     _P("noise_rms", float, _SENSOR.noise_rms, "m/s²", "Gaussian measurement noise (seeded by "
        "faults.seed)", 0.0, 1e6),
 )
@@ -660,6 +661,8 @@ def parse_parameters(params: Mapping[str, Any]) -> SpindleConfig:
         twin=TwinConfig(**{n: get(n) for n in _TWIN}),
         sensors=_accelerometers(vals, names),
     )
+    for a in cfg.sensors:
+        _check_sensor_step(a, cfg.simulation.step)
     if cfg.model.coupling == "diagonal" and cfg.model.contact_model == "nonlinear":
         raise ConfigError("parameter 'model.coupling' = 'diagonal': needs "
                           "model.contact_model = quasi_linear (the nonlinear ball forces have "
@@ -670,6 +673,30 @@ def parse_parameters(params: Mapping[str, Any]) -> SpindleConfig:
                           f"{list(names)!r}: need at least two bearings at different positions "
                           "to carry a rigid rotor")
     return cfg
+
+
+def _rk4_resolves(f_h: float, zeta: float, h: float) -> bool:
+    """Whether the RK4 step h (s) is stable for the housing resonator of f_h (Hz) and ζ_h:
+    |R(λh)| < 1 for both eigenvalues λ = ω_h (−ζ_h ± √(ζ_h² − 1)), R(z) = Σ_{i≤4} z^i/i!."""
+    root = cmath.sqrt(zeta * zeta - 1.0)
+    return all(abs(1 + z + z * z / 2 + z ** 3 / 6 + z ** 4 / 24) < 1.0
+               for z in (2.0 * math.pi * f_h * h * (-zeta + root),
+                         2.0 * math.pi * f_h * h * (-zeta - root)))
+
+
+def _check_sensor_step(a: AccelerometerConfig, h: float) -> None:
+    """ConfigError, with the highest resonance the step resolves, for a housing the
+    integrator step h (s) cannot follow (its output would grow without bound)."""
+    if _rk4_resolves(a.natural_frequency, a.damping_ratio, h):
+        return
+    lo, hi = 0.0, a.natural_frequency
+    for _ in range(60):
+        mid = 0.5 * (lo + hi)
+        lo, hi = (mid, hi) if _rk4_resolves(mid, a.damping_ratio, h) else (lo, mid)
+    raise ConfigError(f"parameter '{SENSOR_PREFIX}.{a.name}.natural_frequency' = "
+                      f"{a.natural_frequency!r}: with damping_ratio {a.damping_ratio:g} the RK4 "
+                      f"step {h:.4g} s (simulation.sample_rate × steps_per_sample) resolves at "
+                      f"most {lo:.5g} Hz")
 
 
 def _check_bearing(b: BearingConfig) -> None:

@@ -34,6 +34,26 @@ class UsageError(Exception):
     """A bad argument; the message names it."""
 
 
+class NonFiniteOutput(RuntimeError):
+    """A run produced NaN or infinite values: a run-time failure (exit 1), nothing written."""
+
+
+def check_finite(arrays: dict[str, np.ndarray], t: np.ndarray | None = None) -> None:
+    """NonFiniteOutput naming the first float array of ``arrays`` with a NaN or infinite
+    value (and, given the sample times ``t``, when it first appears), before it is written."""
+    for name, values in arrays.items():
+        values = np.asarray(values)
+        if values.dtype.kind != "f" or values.size == 0:
+            continue
+        bad = ~np.isfinite(values)
+        if bad.any():
+            row = int(np.argmax(bad.reshape(len(values), -1).any(axis=1))) if values.ndim else 0
+            when = (f" from t = {t[row]:.6g} s" if t is not None and values.ndim
+                    and len(values) == len(t) else "")
+            raise NonFiniteOutput(f"{name}: {int(bad.sum())} NaN or infinite values{when}; "
+                                  "nothing written")
+
+
 class Parser(argparse.ArgumentParser):
     """argparse with a one-line error message, and negative numbers in any notation
     (``-5e2``, ``-inf``) taken as values, not options."""
@@ -196,8 +216,8 @@ def run(prog: str, body: Callable[[], int | None], errors: Sequence[type] = (),
         failures: Sequence[type] = ()) -> int:
     """Run a CLI body. ConfigError, UsageError and the given ``errors`` (bad input) become one
     line on stderr and exit code 2; the given ``failures`` (run-time: divergence, no
-    equilibrium) one line and exit code 1. Ctrl-C exits 130, SIGTERM 143 (the usual 128 + the
-    signal number), a closed pipe 0, all without a traceback."""
+    equilibrium) and NonFiniteOutput one line and exit code 1. Ctrl-C exits 130, SIGTERM 143
+    (the usual 128 + the signal number), a closed pipe 0, all without a traceback."""
     main_thread = threading.current_thread() is threading.main_thread()
     previous = {}
     if main_thread:
@@ -209,7 +229,7 @@ def run(prog: str, body: Callable[[], int | None], errors: Sequence[type] = (),
         code = body() or 0
         check_signals()  # a stop request swallowed on the way: the run was still interrupted
         return code
-    except tuple(failures) as e:
+    except (NonFiniteOutput, *failures) as e:
         print(f"{prog}: error: {e}", file=sys.stderr)
         return EXIT_FAILURE
     except (UsageError, ConfigError, *errors) as e:

@@ -28,6 +28,7 @@ from ..model import EquilibriumError
 from ..model.dynamics import DivergenceError, Simulator
 from .common import (
     UsageError,
+    check_finite,
     check_signals,
     config_from_args,
     output_file,
@@ -211,6 +212,7 @@ def _main(argv) -> int:
     cfg = _configure(args)
     n = _check_args(args, cfg)
     arrays, wall, setup = simulate(cfg, n, args.matrices_every)
+    check_finite(arrays, arrays["t"])
     write_npz(args.output, arrays)
     result = summary(args, cfg, arrays, wall, setup)
     if args.json:
