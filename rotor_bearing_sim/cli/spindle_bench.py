@@ -230,14 +230,22 @@ def render(r: dict) -> str:
     return "\n".join(lines)
 
 
+#: most samples the timed runs of one model may simulate together (about half an hour)
+MAX_TIMED_SAMPLES = 50_000_000
+
+
 def _main(argv) -> int:
     args = build_parser().parse_args(argv)
     if args.repeat < 1:
         raise UsageError(f"--repeat {args.repeat}: must be at least 1")
     cfg = bench_config(args)
     # one Simulator.run call per timed run: its arrays t, q, qd, qdd, loads (float64)
-    sample_count("--duration", args.duration, cfg.simulation.sample_rate,
-                 8 * (16 + 5 * len(cfg.bearings)))
+    n = sample_count("--duration", args.duration, cfg.simulation.sample_rate,
+                     8 * (16 + 5 * len(cfg.bearings)))
+    if n * args.repeat > MAX_TIMED_SAMPLES:
+        raise UsageError(f"--repeat {args.repeat} × --duration {args.duration:g}: "
+                         f"{n * args.repeat} samples per model, more than {MAX_TIMED_SAMPLES} "
+                         "(hours of timing); fewer repeats or a shorter duration")
     result = bench(cfg, args.duration, args.repeat, not args.no_cold_start)
     if args.json:
         print_json(result)
