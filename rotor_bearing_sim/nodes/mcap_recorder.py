@@ -92,7 +92,10 @@ class McapRecorder(StoppableNode):
         self._hold = True  # until HOLD_BEFORE_CLOCK messages have come without a clock
         steady = Clock(clock_type=ClockType.STEADY_TIME)  # timers run whatever use_sim_time says
         self._discovery = self.create_timer(DISCOVERY_PERIOD_S, self._discover, clock=steady)
-        self._flush = self.create_timer(p["flush_interval"], self._recording.flush, clock=steady)
+        self._failed = False  # a write failed (full disk): nothing more is recorded
+        self._flush = self.create_timer(p["flush_interval"],
+                                        lambda: self._guarded(self._recording.flush),
+                                        clock=steady)
         self.create_service(Trigger, "~/pause", self._on_pause)
         self.create_service(Trigger, "~/resume", self._on_resume)
         self.create_service(Trigger, "~/split", self._on_split)
@@ -171,11 +174,25 @@ class McapRecorder(StoppableNode):
             return
         if self._before_clock:
             self._write_held(now)
-        self._recording.write(topic, now, info["source_timestamp"], data)
+        self._guarded(self._recording.write, topic, now, info["source_timestamp"], data)
+
+    def _guarded(self, write, *args) -> None:
+        """``write(*args)`` unless a write failed before; a failure (OSError: a full disk)
+        ends the recording with one error line and exit status 1."""
+        if self._failed:
+            return
+        try:
+            write(*args)
+        except OSError as e:
+            self._failed, self.exit_status, self.finished = True, 1, True
+            self.get_logger().error(
+                f"recording stopped: cannot write {self._recording.paths[-1]} "
+                f"({e.strerror or e}); the messages written before it stay readable")
 
     def _write_held(self, log_time_ns: int) -> None:
         for topic, data, info in self._before_clock:
-            self._recording.write(topic, log_time_ns, info["source_timestamp"], data)
+            self._guarded(self._recording.write, topic, log_time_ns, info["source_timestamp"],
+                          data)
         self._before_clock.clear()
 
     def _on_pause(self, _request, response):
@@ -191,9 +208,12 @@ class McapRecorder(StoppableNode):
         return response
 
     def _on_split(self, _request, response):
-        path = self._recording.split(self.get_clock().now().nanoseconds)
-        response.success, response.message = True, str(path)
-        self.get_logger().info(f"continuing in {path}")
+        self._guarded(self._recording.split, self.get_clock().now().nanoseconds)
+        path = self._recording.paths[-1]
+        response.success = not self._failed
+        response.message = str(path) if response.success else "recording stopped (write failed)"
+        if response.success:
+            self.get_logger().info(f"continuing in {path}")
         return response
 
     # --- end -------------------------------------------------------------------------------------
@@ -209,7 +229,9 @@ class McapRecorder(StoppableNode):
 
     def close(self) -> None:
         self._write_held(self.get_clock().now().nanoseconds)  # 0 if /clock never started
-        self._recording.close()
+        self._guarded(self._recording.close)
+        if self._failed:
+            self._recording.abandon()
         counts = self._recording.received
         paths = self._recording.paths
         where = str(paths[0]) + (f" (+{len(paths) - 1} split files)" if len(paths) > 1 else "")

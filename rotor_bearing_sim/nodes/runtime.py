@@ -76,6 +76,8 @@ class StoppableNode(Node):
     fails on is refused with the reason, and the node stays up."""
 
     finished = False
+    #: what :func:`run` returns once the node has ended (1: it failed at run time)
+    exit_status = 0
     _specs: Mapping[str, ParamSpec] = {}
 
     def __init__(self, *args, **kwargs):
@@ -301,7 +303,7 @@ def _spin(prog: str, make_node, files: Mapping[str, Mapping], executor) -> int:
             node.drain()
         except ExternalShutdownException:
             pass
-        return 0
+        return node.exit_status
     finally:
         try:
             node.close()

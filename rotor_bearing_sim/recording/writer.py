@@ -155,6 +155,19 @@ class Ros2McapFile:
         self._spill.close()
         self.closed = True
 
+    def abandon(self) -> None:
+        """Close the file as it stands, after a failed write (a full disk): no summary; the
+        chunks written before stay readable (:mod:`.reader` takes a file its writer never
+        finished, up to its first incomplete record)."""
+        if self.closed:
+            return
+        self.closed = True
+        self._spill.close()
+        try:
+            self._stream.close()
+        except OSError:  # what is still buffered cannot be written either
+            pass
+
 
 @dataclass
 class _Topic:
@@ -287,6 +300,11 @@ class Recording:
     def close(self) -> None:
         if not self._file.closed:
             self._close_file()
+
+    def abandon(self) -> None:
+        """After a failed write: the current file closed as it stands (see
+        :meth:`Ros2McapFile.abandon`), nothing more written."""
+        self._file.abandon()
 
     @property
     def received(self) -> dict[str, int]:
