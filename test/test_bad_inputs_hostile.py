@@ -47,7 +47,7 @@ FILES = {
     "study_duplicate.yaml": "duration: 0.5\nduration: 0.6\n",
     "study_grid.yaml": "duration: 0.01\nvary:\n" + "".join(
         f"  {k}: [{', '.join(str(100.0 + i) for i in range(100))}]\n"
-        for k in ("speed_rpm", "rotor.mass", "rotor.unbalance_a")),
+        for k in ("speed_rpm", "rotor.mass", "rotor.eccentricity_a")),
     "study_count.yaml": "duration: 0.01\nrandom: {count: 1000000, ranges: {speed_rpm: "
                         "[500.0, 2000.0]}}\n",
     "study_settle.yaml": "duration: 0.01\nsettle: 1.0e+9\n",

@@ -106,6 +106,7 @@ def build(study: Study, cases: Sequence[Case], out: str, fmt: str = "hdf5", work
                 bar.update(len(records))
     finally:
         results.close()  # stops the scheduler's work (an interrupt, an error)
+        store.remove_partial_files(out)  # of the cases stopped while writing
         bar.close()
         summary.wall_s = time.perf_counter() - start
         # from the records on disk: also those of cases whose result had not arrived yet

@@ -59,9 +59,13 @@ def remove_partial_files(out: str | os.PathLike) -> int:
 
 
 def write_atomically(path: Path, text: str) -> None:
+    """``text`` into ``path`` whole or not at all (a failed write leaves no partial file)."""
     tmp = partial(path)
-    tmp.write_text(text, encoding="utf-8")
-    os.replace(tmp, path)
+    try:
+        tmp.write_text(text, encoding="utf-8")
+        os.replace(tmp, path)
+    finally:
+        tmp.unlink(missing_ok=True)
 
 
 def _jsonable(value: Any) -> Any:
@@ -109,8 +113,11 @@ def write_manifest(out: str | os.PathLike, records: Iterable[Mapping[str, Any]])
         pa.table({"id": pa.array([], pa.string())})
     path = Path(out) / MANIFEST
     tmp = partial(path)
-    pq.write_table(table, tmp)
-    os.replace(tmp, path)
+    try:
+        pq.write_table(table, tmp)
+        os.replace(tmp, path)
+    finally:
+        tmp.unlink(missing_ok=True)
     return path
 
 
