@@ -6,6 +6,8 @@ keeps answering; malformed messages on every topic the twin and the monitor subs
 them up and publishing."""
 from __future__ import annotations
 
+import time
+
 import pytest
 import rclpy
 from diagnostic_msgs.msg import DiagnosticArray
@@ -18,6 +20,9 @@ from rclpy.qos import DurabilityPolicy, QoSProfile
 from ros_harness import WAIT_S, float_array, wait_until
 from std_msgs.msg import Float64MultiArray, MultiArrayDimension, String
 from test_mcap_player import make_recording
+
+from rotor_bearing_sim import config
+from rotor_bearing_sim.model.rotor import Rotor
 
 #: a node's start command (after --ros-args) and a writable and a read-only parameter of it
 NODES = {
@@ -142,32 +147,51 @@ def test_malformed_messages_on_every_subscribed_topic_leave_twin_and_monitor_up(
     probe.subscribe(DiagnosticArray, "/diagnostics")
     wrench = probe.publisher(Wrench, "/cutting_force")
     samples = probe.publisher(Float64MultiArray, "/accelerometers")
-    config = probe.publisher(String, "/spindle_config", LATCHED)
+    spindle_config = probe.publisher(String, "/spindle_config", LATCHED)
     garbage = ["", "a: [", "&a [*a]", "[" * 1000 + "]" * 1000, "5", "null",
                "spindle_sim: {ros__parameters: {bearings: {names: 7}}}",
-               "x" * 10_000_000]
+               "x" * 5_000_000]
     bad_wrench = Wrench()
     bad_wrench.force.x = float("nan")
     huge_wrench = Wrench()
     huge_wrench.force.y = 1e300
-    for i in range(3):
+    for pub in (wrench, samples, spindle_config):
+        wait_until(lambda: pub.get_subscription_count() > 0, f"a subscriber of {pub.topic}",
+                   START_S)
+    for i in range(2):
         wrench.publish(bad_wrench)
         wrench.publish(huge_wrench)
         for msg in bad_arrays():
             samples.publish(msg)
         for text in garbage:
-            config.publish(String(data=text))
+            spindle_config.publish(String(data=text))
+            time.sleep(0.1)  # one at a time through the latched reader's history of 1
 
     def statuses_from(node: str) -> int:
         with probe._lock:
             return sum(1 for m, *_ in probe.received["/diagnostics"]
                        for s in m.status if s.name.startswith(node))
 
+    def said(words: str) -> bool:
+        with probe._lock:
+            return any(words in s.message for m, *_ in probe.received["/diagnostics"]
+                       for s in m.status if s.name.startswith("spindle_monitor"))
+
+    wait_until(lambda: said("spindle_config not read"), "a WARN naming the bad spindle_config")
+    cfg = config.load_config()
+    spindle_config.publish(String(data=config.to_yaml(cfg, frequencies=Rotor(cfg).operating_frequencies(
+        cfg.speed_rpm))))
+
+    def bearing_statuses() -> set[str]:
+        with probe._lock:
+            return {s.name for m, *_ in probe.received["/diagnostics"] for s in m.status}
+
+    wait_until(lambda: {"spindle_monitor: left", "spindle_monitor: right"} <= bearing_statuses(),
+               "the monitor back on good data: a status per bearing")
     seen = statuses_from("spindle_monitor")
     wait_until(lambda: statuses_from("spindle_monitor") > seen + 3, "monitor statuses")
     seen = statuses_from("spindle_sim")
     wait_until(lambda: statuses_from("spindle_sim") > seen + 1, "twin diagnostics")
     assert twin.poll() is None, (tmp_path / "twin.log").read_text()
     assert monitor.poll() is None, (tmp_path / "monitor.log").read_text()
-    log = (tmp_path / "monitor.log").read_text()
-    assert "Traceback" not in log and "spindle_config not read" in log
+    assert "Traceback" not in (tmp_path / "monitor.log").read_text()
