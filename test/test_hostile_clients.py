@@ -179,8 +179,8 @@ def test_malformed_messages_on_every_subscribed_topic_leave_twin_and_monitor_up(
 
     wait_until(lambda: said("spindle_config not read"), "a WARN naming the bad spindle_config")
     cfg = config.load_config()
-    spindle_config.publish(String(data=config.to_yaml(cfg, frequencies=Rotor(cfg).operating_frequencies(
-        cfg.speed_rpm))))
+    frequencies = Rotor(cfg).operating_frequencies(cfg.speed_rpm)
+    spindle_config.publish(String(data=config.to_yaml(cfg, frequencies=frequencies)))
 
     def bearing_statuses() -> set[str]:
         with probe._lock:
