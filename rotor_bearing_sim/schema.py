@@ -15,6 +15,7 @@ from typing import Any, Mapping
 
 import yaml
 
+from .errors import ConfigError
 from .safe_yaml import LimitedLoader
 
 #: parameters every ROS 2 node has; accepted and ignored by the schemas
@@ -24,10 +25,6 @@ ROS_BUILTIN_PARAMETERS = ("use_sim_time", "start_type_description_service")
 def is_builtin(name: str) -> bool:
     """A parameter rclpy itself declares (``use_sim_time``, ``qos_overrides.*``, ...)."""
     return name in ROS_BUILTIN_PARAMETERS or name.startswith("qos_overrides.")
-
-
-class ConfigError(ValueError):
-    """A parameter is missing, of the wrong type or out of range. The message names it."""
 
 
 class _Loader(LimitedLoader):

@@ -16,6 +16,7 @@ import pytest
 
 from rotor_bearing_sim import config
 from rotor_bearing_sim.cli import common, spindle_simulate
+from rotor_bearing_sim.errors import NonFiniteOutput
 from rotor_bearing_sim.recording.ros2_mcap import INFINITE_NS, Qos
 from rotor_bearing_sim.recording.writer import Recording
 
@@ -273,5 +274,5 @@ def test_a_run_with_non_finite_output_fails_and_writes_nothing(tmp_path, monkeyp
 def test_check_finite_names_the_array_and_the_time():
     t = np.arange(4) * 0.5
     common.check_finite({"q": np.zeros((4, 2)), "t": t})
-    with pytest.raises(common.NonFiniteOutput, match=r"qdd: 1 NaN .* from t = 1 s"):
+    with pytest.raises(NonFiniteOutput, match=r"qdd: 1 NaN .* from t = 1 s"):
         common.check_finite({"qdd": np.array([[0.0], [0.0], [math.nan], [0.0]]), "t": t}, t)
