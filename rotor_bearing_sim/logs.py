@@ -18,6 +18,8 @@ that name in any namespace, if only one does.
 """
 from __future__ import annotations
 
+import contextlib
+import io
 import os
 import struct
 from dataclasses import dataclass
@@ -167,9 +169,11 @@ class McapLog:
         if topic not in self._decoders:
             t = self._reader.topics[topic]
             try:  # one factory per topic: schema ids of split files may collide
-                decode = DecoderFactory().decoder_for(t.message_encoding, t.schema)
-            except _DECODE_ERRORS as e:
-                raise LogError(f"{self.path}: topic {topic}: unreadable schema ({e})") from None
+                with contextlib.redirect_stderr(io.StringIO()):  # its parser prints too
+                    decode = DecoderFactory().decoder_for(t.message_encoding, t.schema)
+            except Exception as e:  # noqa: BLE001 - the vendored rosidl parser's own classes
+                raise LogError(f"{self.path}: topic {topic}: unreadable schema "
+                               f"({type(e).__name__}: {' '.join(str(e).split())})") from None
             if decode is None:
                 raise LogError(f"{self.path}: {topic} is not CDR with a ros2msg schema")
             self._decoders[topic] = decode
@@ -236,6 +240,8 @@ class McapLog:
         if columns is None:
             raise LogError(f"topic {name} has no messages in {self.path}")
         data, log_time_ns = np.concatenate(blocks), np.concatenate(times)
+        if len(data) == 0:
+            raise LogError(f"topic {name} has messages but no rows in {self.path}")
         if "t" in columns:
             order = np.argsort(data[:, columns.index("t")], kind="stable")
             data, log_time_ns = data[order], log_time_ns[order]

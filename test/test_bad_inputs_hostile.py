@@ -121,7 +121,7 @@ def scratch(tmp_path_factory) -> Path:
         "env_recursive.mcap": "&a [*a]",
         "env_deep.mcap": "[" * 1000 + "]" * 1000,
         "env_garbage.mcap": "spindle_sim: {ros__parameters: 5}",
-        "env_bpfo_list.mcap": good.replace("bpfo:", "bpfo: [1.0, 2.0]\n      xbpfo:", 1),
+        "env_bpfo_list.mcap": _replace_value(good, "bpfo", "[1.0, 2.0]"),
         "env_no_bpfo.mcap": good.replace("bpfo:", "xbpfo:"),
         "env_one_bearing.mcap": left,
         "env_fc_zero.mcap": _replace_value(good, "f_c", "0.0"),
@@ -215,9 +215,9 @@ ROWS = [
      "bearings.b.columns"),
     # recordings: garbage spindle_config, zero rows, a schema that does not parse
     *[("spindle_fft", [name, "--envelope"], words) for name, words in _RECORDING_FAULTS],
-    ("spindle_fft", ["zero_rows.mcap"], "accelerometers"),
-    ("spindle_fft", ["zero_rows.mcap", "--envelope"], "accelerometers"),
-    ("spindle_fft", ["bad_schema.mcap"], "bad_schema.mcap"),
+    ("spindle_fft", ["zero_rows.mcap", "--topic", "accelerometers"], "no rows"),
+    ("spindle_fft", ["zero_rows.mcap", "--envelope"], "no rows"),
+    ("spindle_fft", ["bad_schema.mcap", "--topic", "accelerometers"], "unreadable schema"),
 ]
 
 #: (tool, arguments): readable although something in it is malformed (skipped with a warning)
