@@ -47,8 +47,9 @@ FILES = {
     "study_deep.yaml": "duration: 0.5\nfixed: " + "{a: " * 1000 + "1" + "}" * 1000 + "\n",
     "study_duplicate.yaml": "duration: 0.5\nduration: 0.6\n",
     "study_grid.yaml": "duration: 0.01\nvary:\n" + "".join(
-        f"  {k}: [{', '.join(str(100.0 + i) for i in range(100))}]\n"
-        for k in ("speed_rpm", "rotor.mass", "rotor.eccentricity_a")),
+        f"  {k}: [{', '.join(str(scale * (1 + i)) for i in range(100))}]\n"
+        for k, scale in (("speed_rpm", 100.0), ("rotor.mass", 1.0),
+                         ("rotor.eccentricity_a", 1e-6))),
     "study_count.yaml": "duration: 0.01\nrandom: {count: 1000000, ranges: {speed_rpm: "
                         "[500.0, 2000.0]}}\n",
     "study_settle.yaml": "duration: 0.01\nsettle: 1.0e+9\n",
