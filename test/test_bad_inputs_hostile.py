@@ -223,9 +223,8 @@ ROWS = [
 
 #: (tool, arguments): readable although something in it is malformed (skipped with a warning)
 READABLE = [
-    ("spindle_fft", ["bag_null"]),
-    ("spindle_fft", ["bag_5"]),
-    ("spindle_fft", ["bag_paths"]),
+    *[("spindle_fft", [name, "--topic", "accelerometers", "--column", "left_x"])
+      for name in ("bag_null", "bag_5", "bag_paths")],
     *[("mcap_player", ["--ros-args", "-p", f"input:={name}"])
       for name in ("bag_null", "bag_5", "bag_paths", "foo_bar.mcap", "deadline_huge.mcap",
                    "deadline_inf.mcap", *(n for n, _ in _RECORDING_FAULTS))],

@@ -245,7 +245,8 @@ def test_spindle_simulate_stopped_by_sigterm_leaves_no_partial_file(tmp_path):
     """SIGTERM mid-run: exit 143 (128 + 15), no traceback, no half-written output."""
     out = tmp_path / "run.npz"
     proc = subprocess.Popen([str(BIN / "spindle_simulate"), "--duration", "600", "--output",
-                             str(out), "-p", "simulation.sample_rate:=2000.0"], cwd=tmp_path,
+                             str(out), "-p", "simulation.sample_rate:=2000.0", "-p",
+                             "simulation.steps_per_sample:=8"], cwd=tmp_path,
                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     partial = tmp_path / "run.npz.partial"
     deadline = time.monotonic() + 120.0
