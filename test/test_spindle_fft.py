@@ -40,6 +40,8 @@ ARRAY_MSG = ("MultiArrayLayout layout\nfloat64[] data\n"
 STRING_MSG = "string data\n"
 
 RATE = 2000.0  # Hz, sample rate of the synthetic twin
+#: the synthetic twin's overrides: RATE, with an RK4 step that resolves the 4 kHz housings
+AT_RATE = [f"simulation.sample_rate:={RATE}", "simulation.steps_per_sample:=8"]
 PUBLISH = 100.0  # Hz, array messages
 MATRIX_RATE = 500.0  # Hz, stiffness messages
 DURATION = 4.0  # s
@@ -66,7 +68,7 @@ def write_log(path, cfg=None, namespace="", config=True, pose=True, stiffness=Tr
               gap=False, chunk_size=1024 * 1024, stiffness_samples=False):
     """A log of the twin: mass_center/pose with y = A_S sin 2πf_s t + A_O sin 2πf_o t and
     x = A_S cos 2πf_s t, stiffness with K_35 = K0 + DK sin 2πf_o t, spindle_config."""
-    cfg = cfg or load_config(overrides=[f"simulation.sample_rate:={RATE}"])
+    cfg = cfg or load_config(overrides=[*AT_RATE])
     fr = bearing_lines(cfg.bearings[0], cfg.speed_rpm)  # closed form, not the model's
     f_s, f_o = fr["f_s"], fr["f_o"]
     n = int(DURATION * RATE)
@@ -162,7 +164,7 @@ def test_natural_frequencies_from_recorded_config(log, capsys):
 
 def test_speed_from_recorded_config(tmp_path, capsys):
     """Lines follow the recorded speed, not the default configuration."""
-    cfg = load_config(overrides=[f"simulation.sample_rate:={RATE}", "speed_rpm:=1500.0"])
+    cfg = load_config(overrides=[*AT_RATE, "speed_rpm:=1500.0"])
     path = tmp_path / "fast.mcap"
     f_s, f_o = write_log(path, cfg)
     res = run_json(capsys, str(path))
@@ -353,7 +355,7 @@ def test_split_recording_directory(tmp_path, capsys):
             if i == 0:
                 txt = w.register_msgdef(STRING_TYPE, STRING_MSG)
                 w.write_message(f"/{CONFIG}", txt, {"data": to_yaml(load_config(
-                    overrides=[f"simulation.sample_rate:={RATE}"]))}, log_time=T0_NS)
+                    overrides=[*AT_RATE]))}, log_time=T0_NS)
             for k in range(0, len(part), 20):
                 ns = T0_NS + int(part[k, 0] * 1e9)
                 w.write_message(f"/{POSE}", arr,
