@@ -15,7 +15,7 @@ spindle_sim:
       mass: 5.5                    # Table 6: shaft mass m
       inertia_diametral: 0.05177   # Table 6: I_d about X_s / Y_s
       inertia_polar: 0.0044        # Table 6: I_p about Z_s
-      gravity: [0.0, -9.81, 0.0]   # ASSUMED: horizontal spindle, Y_s up (CONVENTIONS.md); 54 N weight as in Section 3.4.1
+      gravity: [0.0, -9.81, 0.0]   # ASSUMED: horizontal spindle, Y_s up (docs/conventions.md); 54 N weight as in Section 3.4.1
       eccentricity_a: 18.0e-6      # Section 3.4 (response studies of this spindle): μa = μb = 18 µm
       eccentricity_b: 18.0e-6      # as eccentricity_a
       static_force: [0.0, 0.0, 0.0, 0.0, 0.0]  # no belt pull or other constant load in Table 6
@@ -54,6 +54,9 @@ spindle_sim:
         hertz_constant: 0.0        # 0 = K-bar from Hertz point-contact theory and Eq 24 (7.82e9 N/m^1.5)
         damping: 40.0              # Section 3.4.1: C_v = 40 N·s/m (Tables 7-10 are undamped;
                                    # this damping moves their frequencies by < 0.01 %)
+        faults:
+          cage_slip: 0.01          # ASSUMED: real cages slip, 1-2 % random speed (Randall & Antoni 2011);
+                                   # the paper's runs have none (the reproduction sets it to 0)
       right:
         position: 0.174            # Table 6: right bearing 0.174 m from the mass centre (+L_r, Eq 52)
         ball_count: 16
@@ -68,3 +71,5 @@ spindle_sim:
         poisson_ratio: 0.3
         hertz_constant: 0.0
         damping: 40.0
+        faults:
+          cage_slip: 0.01

@@ -169,7 +169,10 @@ def specs_for(names: Sequence[str], named: bool = False,
             if named and s.name == "position":
                 default = None
             out.append(replace(s, name=f"bearings.{n}.{s.name}", default=default))
-        out += [replace(s, name=f"bearings.{n}.{s.name}") for s in FAULT_SPECS]
+        faults = fault_parameters(n, base.faults) if base is not None and not named else {}
+        out += [replace(s, name=f"bearings.{n}.{s.name}",
+                        default=faults.get(f"bearings.{n}.{s.name}", s.default))
+                for s in FAULT_SPECS]
     return out + sensor_specs(sensor_names, names)
 
 
@@ -228,7 +231,9 @@ def parse_parameters(params: Mapping[str, Any]) -> SpindleConfig:
                 kw[s.name] = getattr(defaults[n], s.name)
             else:
                 kw[s.name] = s.default
-        kw["faults"] = bearing_faults(vals, n, kw["ball_count"])
+        kw["faults"] = bearing_faults(vals, n, kw["ball_count"], defaults[n].faults
+                                      if n in defaults and "bearings.names" not in vals
+                                      else BearingFaults())
         b = BearingConfig(name=n, **kw)
         _check_bearing(b)
         bearings.append(b)
