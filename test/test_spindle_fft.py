@@ -41,7 +41,7 @@ STRING_MSG = "string data\n"
 
 RATE = 2000.0  # Hz, sample rate of the synthetic twin
 #: the synthetic twin's overrides: RATE, with an RK4 step that resolves the 4 kHz housings
-AT_RATE = [*AT_RATE, "simulation.steps_per_sample:=8"]
+AT_RATE = [f"simulation.sample_rate:={RATE}", "simulation.steps_per_sample:=8"]
 PUBLISH = 100.0  # Hz, array messages
 MATRIX_RATE = 500.0  # Hz, stiffness messages
 DURATION = 4.0  # s
