@@ -72,6 +72,10 @@ class EquilibriumError(RunFailure):
     """No static equilibrium: Newton did not converge, or a ball would be crushed."""
 
 
+class NonFiniteOutput(RunFailure):
+    """A run produced NaN or infinite values; nothing was written."""
+
+
 class DivergenceError(RunFailure):
     """The integration stopped: non-finite state or a ball deformation past the bound.
     ``time`` (s) is when; ``samples`` holds the samples of the batch completed before it."""

@@ -20,7 +20,14 @@ from typing import Callable
 import numpy as np
 
 from ..config import ConfigError, SpindleConfig, load_config, shipped_config, shipped_names
-from ..errors import EXIT_FAILURE, EXIT_USAGE, InputError, RunFailure, UsageError
+from ..errors import (
+    EXIT_FAILURE,
+    EXIT_USAGE,
+    InputError,
+    NonFiniteOutput,
+    RunFailure,
+    UsageError,
+)
 from ..nodes.stop_request import SIGNALS as STOP_SIGNALS
 
 #: the arrays of a run may take at most this fraction of the physical memory
@@ -28,6 +35,22 @@ MEMORY_FRACTION = 0.5
 #: a negative number as an argument value, scientific notation and inf/nan included
 NEGATIVE_NUMBER = re.compile(r"^-(?:(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?|inf|infinity|nan)$",
                              re.IGNORECASE)
+
+
+def check_finite(arrays: dict[str, np.ndarray], t: np.ndarray | None = None) -> None:
+    """NonFiniteOutput naming the first float array of ``arrays`` with a NaN or infinite
+    value (and, given the sample times ``t``, when it first appears), before it is written."""
+    for name, values in arrays.items():
+        values = np.asarray(values)
+        if values.dtype.kind != "f" or values.size == 0:
+            continue
+        bad = ~np.isfinite(values)
+        if bad.any():
+            row = int(np.argmax(bad.reshape(len(values), -1).any(axis=1))) if values.ndim else 0
+            when = (f" from t = {t[row]:.6g} s" if t is not None and values.ndim
+                    and len(values) == len(t) else "")
+            raise NonFiniteOutput(f"{name}: {int(bad.sum())} NaN or infinite values{when}; "
+                                  "nothing written")
 
 
 class Parser(argparse.ArgumentParser):
