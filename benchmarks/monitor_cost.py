@@ -33,7 +33,8 @@ from rclpy.qos import DurabilityPolicy, QoSProfile  # noqa: E402
 
 from rotor_bearing_sim import interface  # noqa: E402
 from rotor_bearing_sim.config import config_from_yaml, frequencies_from_yaml, to_yaml  # noqa
-from rotor_bearing_sim.monitoring import FaultFrequencies, analyse  # noqa: E402
+from rotor_bearing_sim.frequencies import CharacteristicFrequencies  # noqa: E402
+from rotor_bearing_sim.monitoring import analyse  # noqa: E402
 
 TARGET_CPU = 10.0  # % of a core
 LATCHED = QoSProfile(depth=1, durability=DurabilityPolicy.TRANSIENT_LOCAL)
@@ -42,7 +43,7 @@ BIN = Path(sys.executable).parent
 
 def library(repeats: int = 5) -> None:
     fs, x = 25600.0, np.random.default_rng(0).normal(size=51200)
-    freqs = FaultFrequencies(16.67, 7.15, 114.4, 152.3, 55.5)
+    freqs = CharacteristicFrequencies(16.67, 7.15, 114.4, 152.3, 55.5)
     first = analyse(x, fs, freqs)
     for label, kurtogram in (("with the kurtogram", None), ("with an earlier band", first
                                                             .kurtogram)):

@@ -12,7 +12,6 @@ or for a log without that block from the recorded configuration itself (the mode
 """
 from __future__ import annotations
 
-import math
 import os
 from dataclasses import dataclass, field
 
@@ -20,20 +19,18 @@ import numpy as np
 
 from . import monitoring
 from .config import ConfigError, SpindleConfig, frequencies_from_yaml
+from .frequencies import CharacteristicFrequencies
 from .interface import ACCELEROMETERS
 from .logs import ArraySeries, LogError, McapLog, config_at
 from .model import spectra
-from .monitoring import Analysis, Assessment, FaultFrequencies, Settings
+from .monitoring import Analysis, Assessment, Settings
 
-__all__ = ["BearingStatus", "EnvelopeReport", "SensorEnvelope", "analyse", "bearing_status",
-           "fault_frequencies"]
+__all__ = ["BearingStatus", "EnvelopeReport", "SensorEnvelope", "analyse", "bearing_status"]
 
 #: the cage line (FTF, the lowest fault band) lies at least this many bins above 0 Hz
 RESOLVED_CAGE_BINS = 3.0
 #: status order, mildest first
 STATUSES = ("OK", "WARN", "ERROR")
-#: frequency keys of monitoring.FaultFrequencies in the characteristic_frequencies block
-FAULT_FREQUENCY_KEYS = ("f_s", "f_c", "bpfo", "bpfi", "bsf")
 
 
 @dataclass(frozen=True)
@@ -75,8 +72,7 @@ def bearing_status(bearing: str, sensors: list[SensorEnvelope]) -> BearingStatus
 class EnvelopeReport:
     """The envelope analysis of ``topic`` over [``start_s``, ``end_s``] (``samples`` rows at
     ``sample_rate_hz``; the columns' ``unit``): ``sensors`` column by column, ``bearings`` by
-    name, the bearings' ``frequencies`` (Hz) and ``contact_angles_deg`` (α_p), their
-    ``source`` ('spindle_config' or 'model'), ``band`` the demodulation band if given (None:
+    name, the bearings' ``frequencies`` (Hz, at α_p), their ``source`` ('spindle_config' or 'model'), ``band`` the demodulation band if given (None:
     the Fast Kurtogram's)."""
 
     log: str
@@ -89,8 +85,7 @@ class EnvelopeReport:
     speed_rpm: float | None
     band: tuple[float, float] | None
     source: str
-    frequencies: dict[str, FaultFrequencies]
-    contact_angles_deg: dict[str, float]
+    frequencies: dict[str, CharacteristicFrequencies]
     sensors: list[SensorEnvelope]
     bearings: dict[str, BearingStatus]
     settings: Settings
@@ -110,10 +105,8 @@ class EnvelopeReport:
             "speed_rpm": self.speed_rpm,
             "band": "given" if self.band is not None else "kurtogram",
             "frequencies_source": self.source,
-            "characteristic_frequencies_hz": {
-                b: {"contact_angle_deg": self.contact_angles_deg.get(b),
-                    **{k: getattr(f, k) for k in FAULT_FREQUENCY_KEYS}}
-                for b, f in self.frequencies.items()},
+            "characteristic_frequencies_hz": {b: f.as_dict()
+                                              for b, f in self.frequencies.items()},
             "sensors": [s.as_dict() for s in self.sensors],
             "bearings": {b: {"status": s.assessment.status, "fault": s.assessment.fault,
                              "frequency_hz": s.assessment.frequency_hz,
@@ -124,15 +117,9 @@ class EnvelopeReport:
         }
 
 
-def fault_frequencies(block: dict[str, float]) -> FaultFrequencies:
-    """The monitoring library's frequencies from one bearing's ``characteristic_frequencies``
-    entry (Hz; its contact_angle_deg is not one of them)."""
-    return FaultFrequencies(**{k: float(block[k]) for k in FAULT_FREQUENCY_KEYS})
-
-
 def _frequencies(log: McapLog, near: str, log_ns: int, cfg: SpindleConfig
-                 ) -> tuple[dict[str, dict[str, float]], str]:
-    """{bearing: characteristic_frequencies entry} at ``log_ns`` and where they came from."""
+                 ) -> tuple[dict[str, CharacteristicFrequencies], str]:
+    """{bearing: characteristic frequencies} at ``log_ns`` and where they came from."""
     texts = log.config_texts(near)
     before = [text for t, text in texts if t <= log_ns] or [texts[0][1]]
     try:
@@ -221,7 +208,7 @@ def analyse(log: McapLog | str | os.PathLike, *, topic: str | None = None,
                         f"for {cfg.speed_rpm:g} rpm")
     blocks, source = _frequencies(log, table.topic, int(log_ns[0]), cfg)
     where = _sensor_bearings(cfg, columns, bearing)
-    freqs = {b: fault_frequencies(blocks[b]) for b in dict.fromkeys(where.values())}
+    freqs = {b: blocks[b] for b in dict.fromkeys(where.values())}
     f_c = min(f.f_c for f in freqs.values())
     if n < RESOLVED_CAGE_BINS * rate / f_c:
         raise LogError(f"window [{lo:g}, {hi:g}] s is too short: its resolution {rate / n:.3g} "
@@ -238,9 +225,8 @@ def analyse(log: McapLog | str | os.PathLike, *, topic: str | None = None,
     return EnvelopeReport(
         os.fspath(log.path), table.topic, _unit(table, columns), rate, float(t[0]),
         float(t[-1]), n, cfg.speed_rpm,
-        None if band is None else (float(band[0]), float(band[1])), source, freqs,
-        {b: blocks[b].get("contact_angle_deg", math.nan) for b in freqs}, sensors, statuses,
-        settings, warnings)
+        None if band is None else (float(band[0]), float(band[1])), source, freqs, sensors,
+        statuses, settings, warnings)
 
 
 def _unit(table: ArraySeries, columns: tuple[str, ...]) -> str:

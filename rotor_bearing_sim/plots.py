@@ -30,8 +30,9 @@ from .model.spectra import Peak  # noqa: E402
 
 if TYPE_CHECKING:
     from .envelope_analysis import EnvelopeReport, SensorEnvelope
+    from .frequencies import CharacteristicFrequencies
     from .log_analysis import SignalSpectrum
-    from .monitoring import FaultFrequencies, Kurtogram
+    from .monitoring import Kurtogram
 
 _PREFIXES = {-12: "p", -9: "n", -6: "µ", -3: "m", 0: "", 3: "k", 6: "M", 9: "G"}
 #: colour of each family of characteristic lines
@@ -302,7 +303,7 @@ FAULT_COLOURS = {"bpfo": "tab:red", "bpfi": "tab:blue", "bsf": "tab:green", "ftf
 ENVELOPE_DB_RANGE = 40.0
 
 
-def envelope_range(freqs: "FaultFrequencies", harmonics: int = 3) -> float:
+def envelope_range(freqs: "CharacteristicFrequencies", harmonics: int = 3) -> float:
     """Hz an envelope plot spans: 10 % above the highest fault band."""
     from .monitoring import fault_bands
 
@@ -310,7 +311,7 @@ def envelope_range(freqs: "FaultFrequencies", harmonics: int = 3) -> float:
                      for family in families for c in family)
 
 
-def plot_envelope(ax, f, S, freqs: "FaultFrequencies", *, name: str, unit: str = "",
+def plot_envelope(ax, f, S, freqs: "CharacteristicFrequencies", *, name: str, unit: str = "",
                   levels=None, db: bool = True, f_max: float | None = None,
                   harmonics: int = 3, tolerance: float = 0.02) -> None:
     """Squared envelope spectrum ``S`` (power, unit⁴) over ``f`` (Hz) up to ``f_max`` (default

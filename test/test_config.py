@@ -67,8 +67,8 @@ def test_shipped_file_values():
     assert skf.bearings[0].hertz_constant == 7.055e9
     table3 = Rotor(load_config(CONFIG_DIR / "table3_bearing.yaml"))
     freqs = table3.characteristic_frequencies(table3.config.speed_rpm)
-    assert freqs["f_c"] == pytest.approx(25.625, rel=1e-6)
-    assert freqs["f_o"] == pytest.approx(230.625, rel=1e-6)
+    assert freqs.f_c == pytest.approx(25.625, rel=1e-6)
+    assert freqs.bpfo == pytest.approx(230.625, rel=1e-6)
 
 
 # (flat parameters, text the error must contain)
@@ -193,7 +193,7 @@ def test_characteristic_frequencies_ride_along_in_the_config_text_and_are_ignore
     assert config_from_yaml(text) == cfg
     back = frequencies_from_yaml(text)
     assert back.keys() == freqs.keys()
-    assert all(back[b] == pytest.approx(freqs[b]) for b in freqs)
+    assert all(back[b].as_dict() == pytest.approx(freqs[b].as_dict()) for b in freqs)
     assert frequencies_from_yaml(to_yaml(cfg)) == {}
     b = cfg.bearing("left")
     alpha = rotor.bearings[0].preload_contact_angle
@@ -201,9 +201,8 @@ def test_characteristic_frequencies_ride_along_in_the_config_text_and_are_ignore
     g = b.ball_diameter * math.cos(alpha) / b.pitch_diameter
     f_s = 20.0
     left = freqs["left"]
-    assert left["contact_angle_deg"] == pytest.approx(math.degrees(alpha))
-    assert left["f_c"] == pytest.approx(f_s / 2 * (1 - g))
-    assert left["bpfo"] == pytest.approx(16 * f_s / 2 * (1 - g))
-    assert left["bpfi"] == pytest.approx(16 * f_s / 2 * (1 + g))
-    assert left["bsf"] == pytest.approx(b.pitch_diameter / (2 * b.ball_diameter) * f_s
-                                        * (1 - g * g))
+    assert left.contact_angle_deg == pytest.approx(math.degrees(alpha))
+    assert left.f_c == pytest.approx(f_s / 2 * (1 - g))
+    assert left.bpfo == pytest.approx(16 * f_s / 2 * (1 - g))
+    assert left.bpfi == pytest.approx(16 * f_s / 2 * (1 + g))
+    assert left.bsf == pytest.approx(b.pitch_diameter / (2 * b.ball_diameter) * f_s * (1 - g * g))

@@ -301,7 +301,7 @@ def test_fig9_spectrum_has_f_s_f_o_and_2f_o_only_with_cage_rotation():
     f, a, lines = fig9_spectrum(True)
     _, a_std, _ = fig9_spectrum(False)
     df = f[1] - f[0]
-    named = {"f_s": lines["f_s"], "f_o": lines["f_o"], "2f_o": 2.0 * lines["f_o"]}
+    named = {"f_s": lines.f_s, "f_o": lines.bpfo, "2f_o": 2.0 * lines.bpfo}
     peaks = spectra.label_peaks(spectra.find_peaks(f, a, rel_height=1e-4, max_peaks=None,
                                                    f_max=100.0), named, 1.5 * df)
     assert set(named) <= {p.label for p in peaks}
@@ -310,8 +310,8 @@ def test_fig9_spectrum_has_f_s_f_o_and_2f_o_only_with_cage_rotation():
     for name, freq in named.items():
         assert line_level(f, a, freq) >= 100.0 * floor, name  # ≥ 40 dB above the floor
     # the standard (frozen-cage) formulation: the f_o line at least 40 dB below
-    assert line_level(f, a_std, lines["f_o"]) <= 1e-2 * line_level(f, a, lines["f_o"])
-    assert line_level(f, a_std, lines["f_s"]) >= 0.5 * line_level(f, a, lines["f_s"])
+    assert line_level(f, a_std, lines.bpfo) <= 1e-2 * line_level(f, a, lines.bpfo)
+    assert line_level(f, a_std, lines.f_s) >= 0.5 * line_level(f, a, lines.f_s)
 
 
 # --- guard, batches, speed -------------------------------------------------------------------

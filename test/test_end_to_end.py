@@ -96,7 +96,7 @@ def test_monitor_reports_the_outer_race_spall(demo):
     assert set_at < t <= set_at + LATENCY_S, (set_at, left)
     assert message.startswith("outer race (BPFO "), message
     text = next(m.data for m in _messages(out, CONFIG))
-    alpha_p = math.radians(frequencies_from_yaml(text)["left"]["contact_angle_deg"])
+    alpha_p = math.radians(frequencies_from_yaml(text)["left"].contact_angle_deg)
     bpfo = bearing_lines(load_config().bearings[0], RPM, alpha_p)["f_o"]
     found = float(re.search(r"BPFO ([\d.]+) Hz", message).group(1))
     assert found == pytest.approx(bpfo, rel=0.01)

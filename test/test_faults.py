@@ -174,7 +174,7 @@ def test_waviness_follows_wardles_rules(race, order, radial):
     Nb (f_s − f_c). The other direction stays (nearly) silent at that frequency."""
     spectra = runs.load_spectra(runs.waviness(race, order))  # without gravity and unbalance
     fr = spectra.simulator.rotor.bearings[0].operating_frequencies(1000.0)
-    expected = fr.bpfo if race == "outer" else fr.bpfi + (order - 16) * fr.shaft
+    expected = fr.bpfo if race == "outer" else fr.bpfi + (order - 16) * fr.f_s
     peak, level = spectra.strongest(0 if radial else 2)
     assert abs(peak - expected) <= 0.01 * expected, (peak, expected)
     assert spectra.at(2 if radial else 0, peak) < 0.01 * level
@@ -186,7 +186,7 @@ def test_ball_diameter_deviations_give_lines_at_multiples_of_the_cage_frequency(
     slower)."""
     spectra = runs.load_spectra(["bearings.left.faults.ball_diameter_std:=1.0e-6"])
     f, amplitude, (_, level) = spectra.f, spectra.amplitudes[:, 0], spectra.strongest(0)
-    f_c = spectra.simulator.rotor.bearings[0].operating_frequencies(1000.0).cage
+    f_c = spectra.simulator.rotor.bearings[0].operating_frequencies(1000.0).f_c
     lines = signal.find_peaks(amplitude, height=0.05 * level)[0]
     assert lines.size >= 2
     for i in lines:

@@ -10,8 +10,8 @@ import numpy as np
 import pytest
 from scipy import stats
 
+from rotor_bearing_sim.frequencies import CharacteristicFrequencies
 from rotor_bearing_sim.monitoring import (
-    FaultFrequencies,
     Settings,
     Thresholds,
     analyse,
@@ -155,20 +155,20 @@ def test_envelope_of_a_given_band_and_bad_band():
 
 def test_fault_frequencies_from_geometry_match_cwru_multiples():
     """The kinematic formulas for CWRU's SKF 6205 against CWRU's published multiples of f_s."""
-    fr = FaultFrequencies.from_geometry(30.0, **GEOMETRY)
+    fr = CharacteristicFrequencies.from_geometry(30.0, **GEOMETRY)
     assert fr.bpfo / 30.0 == pytest.approx(3.5848, rel=2e-3)
     assert fr.bpfi / 30.0 == pytest.approx(5.4152, rel=2e-3)
     assert fr.f_c / 30.0 == pytest.approx(0.39828, rel=2e-3)
     assert fr.bsf / 30.0 == pytest.approx(2.357, rel=2e-3)
     with pytest.raises(ValueError, match="bpfo"):
-        FaultFrequencies(30.0, 12.0, -1.0, 160.0, 70.0)
+        CharacteristicFrequencies(30.0, 12.0, -1.0, 160.0, 70.0)
 
 
 def test_fault_levels_on_a_constructed_spectrum():
     """A flat floor of 1 with a line of 100 at BPFO × 1.015 (slip inside the 2 % tolerance) and
     of 1000 at BPFI − f_s: BPFO reads 20 dB at the line, BPFI's first band (its carrier) reads
     0 dB but its lower sideband 30 dB; a line outside the tolerance is not seen."""
-    fr = FaultFrequencies(30.0, 12.0, 108.0, 162.0, 70.0)
+    fr = CharacteristicFrequencies(30.0, 12.0, 108.0, 162.0, 70.0)
     f = np.arange(0.0, 1000.0, 0.1)
     s = np.ones_like(f)
     s[np.argmin(np.abs(f - 108.0 * 1.015))] = 100.0
@@ -188,7 +188,7 @@ def test_fault_levels_on_a_constructed_spectrum():
 
 
 def test_assess_names_the_strongest_fault():
-    fr = FaultFrequencies(30.0, 12.0, 114.4, 162.0, 70.0)
+    fr = CharacteristicFrequencies(30.0, 12.0, 114.4, 162.0, 70.0)
     f = np.arange(0.0, 1000.0, 0.1)
     s = np.ones_like(f)
     s[np.argmin(np.abs(f - 114.4))] = 50.0  # +17 dB
@@ -216,7 +216,8 @@ def machine(seed, f_s, fault=None, seconds=2.0, slip=0.015):
     x += ringing(random_times, FS, n, 3700.0, 0.03, rng.exponential(0.3, random_times.size))
     x += rng.normal(0.0, 0.3, n)
     if fault is not None:
-        rate, modulation = fault_rate(FaultFrequencies.from_geometry(f_s, **GEOMETRY), fault)
+        rate, modulation = fault_rate(CharacteristicFrequencies.from_geometry(f_s, **GEOMETRY),
+                                      fault)
         times = np.arange(0.005, seconds - 0.01, 1.0 / (rate * (1.0 - rng.uniform(0.0, slip))))
         times += rng.normal(0.0, 0.01 / rate, times.size)
         x += ringing(times, FS, n, 3700.0, 0.03,
@@ -235,7 +236,7 @@ def test_simulated_faults_are_found(fault):
     frequency (BPFO, BPFI, 2×BSF) within the 2 % tolerance, above the ERROR threshold; the
     band holds the resonance and the band-passed signal is more impulsive than the raw one."""
     f_s = 29.5
-    fr = FaultFrequencies.from_geometry(f_s, **GEOMETRY)
+    fr = CharacteristicFrequencies.from_geometry(f_s, **GEOMETRY)
     result = analyse(machine(5, f_s, fault), FS, fr)
     assert result.assessment.status == "ERROR"
     assert result.assessment.fault == fault
@@ -248,7 +249,7 @@ def test_healthy_machines_raise_at_most_one_warning():
     """Healthy machines (shaft harmonics, random small impulses, noise) at speeds slipping by up
     to 2 % from the nominal one, 20 seeds: at most one WARN with the default thresholds."""
     nominal = 29.5
-    fr = FaultFrequencies.from_geometry(nominal, **GEOMETRY)
+    fr = CharacteristicFrequencies.from_geometry(nominal, **GEOMETRY)
     rng = np.random.default_rng(6)
     statuses = [analyse(machine(seed, nominal * (1 + rng.uniform(-0.02, 0.02))), FS, fr,
                         Settings()).assessment.status for seed in range(20)]

@@ -8,7 +8,8 @@ from pathlib import Path
 import pytest
 from scipy.io import loadmat
 
-from rotor_bearing_sim.monitoring import FaultFrequencies, Thresholds, analyse
+from rotor_bearing_sim.frequencies import CharacteristicFrequencies
+from rotor_bearing_sim.monitoring import Thresholds, analyse
 
 DATA = Path(__file__).resolve().parents[2] / "shared" / "data" / "cwru"
 if not DATA.is_dir():
@@ -24,7 +25,7 @@ def record(number: int):
     data = loadmat(DATA / f"{number}.mat")
     key = f"X{number:03d}"
     f_s = float(data[f"{key}RPM"].item()) / 60.0
-    freqs = FaultFrequencies(f_s, MULTIPLES["ftf"] * f_s, MULTIPLES["bpfo"] * f_s,
+    freqs = CharacteristicFrequencies(f_s, MULTIPLES["ftf"] * f_s, MULTIPLES["bpfo"] * f_s,
                              MULTIPLES["bpfi"] * f_s, MULTIPLES["bsf"] * f_s)
     return data[f"{key}_DE_time"][:, 0], 48000.0 if number == 97 else 12000.0, freqs
 

@@ -7,7 +7,7 @@ import pytest
 
 from rotor_bearing_sim.config import load_config
 from rotor_bearing_sim.model.dynamics import Simulator
-from rotor_bearing_sim.monitoring import FaultFrequencies, analyse
+from rotor_bearing_sim.monitoring import analyse
 
 
 @pytest.mark.parametrize("speed_rpm", [3000.0, 9000.0])
@@ -19,8 +19,7 @@ def test_healthy_twin_raises_no_warning(speed_rpm):
     loads = sim.run(int(fs)).bearing_loads
     rng = np.random.default_rng(8)
     for b, bearing in enumerate(sim.rotor.bearings):
-        cf = bearing.frequencies(speed_rpm)
-        freqs = FaultFrequencies(cf.shaft, cf.cage, cf.bpfo, cf.bpfi, cf.bsf)
+        freqs = bearing.frequencies(speed_rpm)
         for direction in (0, 1):  # x, y
             x = loads[:, b, direction] - loads[:, b, direction].mean()
             x = x + rng.normal(0.0, 0.1 * x.std(), x.size)
@@ -43,9 +42,7 @@ def test_healthy_twin_with_slip_and_noise_over_20_seeds_warns_at_most_once():
         readings = sim.run(int(2.0 * fs)).accelerometers
         freqs = sim.rotor.operating_frequencies(cfg.speed_rpm)
         for j, sensor in enumerate(cfg.sensors):
-            f = freqs[sensor.bearing]
-            result = analyse(readings[:, j], fs, FaultFrequencies(
-                f["f_s"], f["f_c"], f["bpfo"], f["bpfi"], f["bsf"]))
+            result = analyse(readings[:, j], fs, freqs[sensor.bearing])
             statuses.append((seed, sensor.name, result.assessment.status,
                              result.assessment.reason))
     alarms = [s for s in statuses if s[2] != "OK"]

@@ -12,9 +12,9 @@ import pytest
 
 from rotor_bearing_sim.cli import spindle_reproduce
 from rotor_bearing_sim.config import load_config
+from rotor_bearing_sim.frequencies import CharacteristicFrequencies
 from rotor_bearing_sim.model import Rotor, modal_analysis, studies
 from rotor_bearing_sim.model.spectra import amplitude_spectrum
-from rotor_bearing_sim.monitoring import FaultFrequencies
 from rotor_bearing_sim.reproduction import cases, fault_signatures, items, paper
 
 
@@ -278,7 +278,7 @@ def theory():
     cfg = load_config()
     bearing = cfg.bearings[0]
     alpha_p = Rotor(cfg).bearings[0].preload_contact_angle
-    return FaultFrequencies.from_geometry(1000.0 / 60.0, bearing.ball_count,
+    return CharacteristicFrequencies.from_geometry(1000.0 / 60.0, bearing.ball_count,
                                           bearing.ball_diameter, bearing.pitch_diameter, alpha_p)
 
 

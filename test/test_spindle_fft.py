@@ -486,14 +486,15 @@ def test_envelope_finds_the_outer_race_spall(faulty, capsys):
 def test_envelope_levels_are_the_monitor_library_s_over_the_window(faulty, capsys):
     """The levels are monitoring.analyse's with its default settings over the samples
     t ∈ [start, start + duration), the call and window the spindle_monitor node makes."""
-    from rotor_bearing_sim.monitoring import FaultFrequencies, analyse
+    from rotor_bearing_sim.frequencies import CharacteristicFrequencies
+    from rotor_bearing_sim.monitoring import analyse
 
     path, cfg, samples = faulty
     res = envelope_json(capsys, path)
     fs = cfg.simulation.sample_rate
     i0 = int(round(ENV_START * fs))
     block = res["characteristic_frequencies_hz"]["left"]
-    freqs = FaultFrequencies(**{k: block[k] for k in ("f_s", "f_c", "bpfo", "bpfi", "bsf")})
+    freqs = CharacteristicFrequencies.from_dict(block)
     x = samples.accelerometers[i0:i0 + int(ENV_DURATION * fs), 1]  # left_y
     direct = analyse(x, fs, freqs)
     sensor = next(s for s in res["sensors"] if s["column"] == "left_y")

@@ -341,13 +341,13 @@ def test_the_power_spectrum_and_kurtosis_are_scipys(n):
 
 
 def test_analyse_with_the_kurtogram_of_the_same_signal_is_the_same_analysis():
-    from rotor_bearing_sim.monitoring import FaultFrequencies, analyse
+    from rotor_bearing_sim.frequencies import CharacteristicFrequencies
+    from rotor_bearing_sim.monitoring import analyse
 
     stream = Stream(Monitor(parse({})))
     stream.faulty = "left_x"
     x = stream.rows(51200)[:, 1]
-    freqs = FaultFrequencies(FREQS["f_s"], FREQS["f_c"], FREQS["bpfo"], FREQS["bpfi"],
-                             FREQS["bsf"])
+    freqs = CharacteristicFrequencies.from_dict(FREQS)
     fresh = analyse(x, FS, freqs)
     again = analyse(x, FS, freqs, kurtogram=fresh.kurtogram)
     assert again.levels == fresh.levels and again.assessment == fresh.assessment

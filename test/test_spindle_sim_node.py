@@ -359,7 +359,7 @@ def test_speed_change_moves_the_ball_pass_line():
         columns, rows = g.rows(topics.STIFFNESS_SAMPLES)
     resolution = 1.0  # Hz: 1 s windows
     for rpm, t0 in ((1000.0, t_start + 0.2), (3000.0, t_set + 0.3)):
-        expected = rotor.characteristic_frequencies(rpm)["f_o"]
+        expected = rotor.characteristic_frequencies(rpm).bpfo
         peak = _ball_pass_peak(rows, columns, t0, t0 + 1.0)
         assert abs(peak - expected) <= 1.5 * resolution, rpm
 
@@ -431,15 +431,15 @@ def test_spindle_config_carries_the_characteristic_frequencies_at_the_operating_
     second = frequencies_from_yaml(text)
     assert set(first) == set(second) == {"left", "right"}
     for b in cfg.bearings:
-        alpha = math.radians(first[b.name]["contact_angle_deg"])
+        alpha = math.radians(first[b.name].contact_angle_deg)
         assert axial_preload(b, alpha, Bearing(b).hertz_constant) == pytest.approx(
             b.preload, rel=1e-9) and alpha > math.radians(b.contact_angle_deg)
         for values, rpm in ((first, 1000.0), (second, 3000.0)):
-            assert values[b.name]["contact_angle_deg"] == first[b.name]["contact_angle_deg"]
+            assert values[b.name].contact_angle_deg == first[b.name].contact_angle_deg
             expected = bearing_lines(b, rpm, alpha)
             expected["bpfo"] = expected.pop("f_o")
             for key, value in expected.items():
-                assert values[b.name][key] == pytest.approx(value, rel=1e-12), (rpm, key)
+                assert getattr(values[b.name], key) == pytest.approx(value, rel=1e-12), (rpm, key)
     saved = tmp_path / "spindle_config.yaml"
     saved.write_text(text)
     res = subprocess.run([str(BIN / "spindle_sim"), "--ros-args", "--params-file", str(saved),

@@ -17,7 +17,8 @@ from typing import Sequence
 
 import numpy as np
 
-from ..config import DOF_NAMES, FREQUENCY_KEYS, LOAD_NAMES, SpindleConfig, global_spec
+from ..config import DOF_NAMES, LOAD_NAMES, SpindleConfig, global_spec
+from ..frequencies import LINE_KEYS
 from ..model import Rotor, campbell, eq68_frequencies, static_equilibrium
 from .common import config_from_args, finite_float, parser, print_json, run
 
@@ -87,7 +88,8 @@ def analyse(cfg: SpindleConfig, speeds: Sequence[float], coupling: str,
             for s in speeds],
         "characteristic_frequencies": [
             {"speed_rpm": s, "contact_angle": FREQUENCY_ANGLE,
-             "bearings": rotor.operating_frequencies(s)} for s in speeds],
+             "bearings": {n: f.as_dict() for n, f in rotor.operating_frequencies(s).items()}}
+            for s in speeds],
     }
 
 
@@ -149,11 +151,11 @@ def render(result: dict, config_name: str) -> str:
     lines += ["characteristic frequencies at the operating contact angle alpha_p (preloaded "
               "bearing; Hz, f_c = FTF):",
               f"  {'speed_rpm':>10}  {'bearing':<10}{'alpha_p_deg':>12}"
-              + "".join(f"{k:>11}" for k in FREQUENCY_KEYS[1:])]
+              + "".join(f"{k:>11}" for k in LINE_KEYS)]
     for entry in result["characteristic_frequencies"]:
         for name, f in entry["bearings"].items():
             lines.append(f"  {entry['speed_rpm']:10.1f}  {name:<10}{f['contact_angle_deg']:12.4f}"
-                         + "".join(f"{f[k]:11.4f}" for k in FREQUENCY_KEYS[1:]))
+                         + "".join(f"{f[k]:11.4f}" for k in LINE_KEYS))
     return "\n".join(lines)
 
 

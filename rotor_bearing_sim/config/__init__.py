@@ -14,6 +14,7 @@ flat parameters ↔ typed configuration), :mod:`.faults`, :mod:`.sensors` (their
 parameters), :mod:`.files` (params files and the ``spindle_config`` text), :mod:`.shipped` (the
 shipped configurations). Everything public is importable from here.
 """
+from ..frequencies import FREQUENCY_KEYS  # noqa: F401
 from ..schema import (  # noqa: F401
     ROS_BUILTIN_PARAMETERS,
     ConfigError,
@@ -46,7 +47,6 @@ from .files import (  # noqa: F401
 from .parameters import (  # noqa: F401
     BEARING_SPECS,
     FREQUENCIES_PREFIX,
-    FREQUENCY_KEYS,
     GLOBAL_SPECS,
     MIN_CONFORMITY,
     bearing_spec,

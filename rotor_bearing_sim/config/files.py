@@ -9,8 +9,9 @@ from typing import Any, Iterable, Mapping
 import yaml
 
 from .. import schema
+from ..frequencies import FREQUENCY_KEYS, CharacteristicFrequencies
 from ..schema import ConfigError, load_yaml, parse_override, unflatten
-from .parameters import FREQUENCIES_PREFIX, FREQUENCY_KEYS, parse_parameters, to_parameters
+from .parameters import FREQUENCIES_PREFIX, parse_parameters, to_parameters
 from .spindle import SpindleConfig
 
 NODE_NAME = "spindle_sim"
@@ -36,32 +37,43 @@ def load_config(path: str | os.PathLike | None = None,
 
 
 def to_yaml(cfg: SpindleConfig, node_name: str = NODE_NAME,
-            frequencies: Mapping[str, Mapping[str, float]] | None = None) -> str:
+            frequencies: Mapping[str, CharacteristicFrequencies] | None = None) -> str:
     """``cfg`` as a ROS 2 parameters file (what the node publishes on ``spindle_config``), with
-    the bearings' characteristic ``frequencies`` ({bearing: {key: value}}, keys
-    :data:`FREQUENCY_KEYS`) under ``characteristic_frequencies`` if given: derived values for
+    the bearings' characteristic ``frequencies`` ({bearing: frequencies}, computed at a
+    contact angle) under ``characteristic_frequencies`` if given: derived values for
     subscribers, ignored when the file is read back."""
     flat = to_parameters(cfg)
-    for bearing, values in (frequencies or {}).items():
-        flat.update({f"{FREQUENCIES_PREFIX}.{bearing}.{k}": float(values[k])
-                     for k in FREQUENCY_KEYS})
+    for bearing, f in (frequencies or {}).items():
+        flat.update({f"{FREQUENCIES_PREFIX}.{bearing}.{k}": float(v)
+                     for k, v in f.as_dict().items() if v is not None})
     return schema.dump_yaml({node_name: {"ros__parameters": unflatten(flat)}})
 
 
-def frequencies_from_yaml(text: str, node_name: str = NODE_NAME) -> dict[str, dict[str, float]]:
-    """The ``characteristic_frequencies`` of a :func:`to_yaml` text ({bearing: {key: value}},
-    keys :data:`FREQUENCY_KEYS`; {} if it has none). ConfigError if the text is not one."""
+def frequencies_from_yaml(text: str, node_name: str = NODE_NAME
+                          ) -> dict[str, CharacteristicFrequencies]:
+    """The ``characteristic_frequencies`` of a :func:`to_yaml` text ({bearing: frequencies};
+    {} if it has none). ConfigError if the text is not one, or an entry lacks a line or has a
+    bad value."""
     try:
         doc = load_yaml(text)
     except yaml.YAMLError as e:
         raise ConfigError(f"configuration text is not valid YAML: {e}") from None
     flat = params_from_document(doc, "configuration text", node_name)
-    out: dict[str, dict[str, float]] = {}
+    entries: dict[str, dict[str, Any]] = {}
     for name, value in flat.items():
         if name.startswith(FREQUENCIES_PREFIX + "."):
             bearing, _, key = name[len(FREQUENCIES_PREFIX) + 1:].rpartition(".")
             if key in FREQUENCY_KEYS:
-                out.setdefault(bearing, {})[key] = float(value)
+                entries.setdefault(bearing, {})[key] = value
+    out = {}
+    for bearing, entry in entries.items():
+        try:
+            out[bearing] = CharacteristicFrequencies.from_dict(entry)
+        except KeyError as e:
+            raise ConfigError(f"parameter '{FREQUENCIES_PREFIX}.{bearing}.{e.args[0]}' is "
+                              "missing") from None
+        except (TypeError, ValueError) as e:
+            raise ConfigError(f"parameter '{FREQUENCIES_PREFIX}.{bearing}': {e}") from None
     return out
 
 

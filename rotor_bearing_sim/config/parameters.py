@@ -120,10 +120,9 @@ BEARING_SPECS: tuple[ParamSpec, ...] = (
 )
 
 
-#: where :func:`to_yaml` puts the characteristic frequencies, and their keys: the contact
-#: angle used (deg; the operating angle α_p), f_s, f_c (= FTF), BPFO, BPFI, BSF (Hz)
+#: where :func:`~.files.to_yaml` puts the characteristic frequencies (keys
+#: :data:`~rotor_bearing_sim.frequencies.FREQUENCY_KEYS`), ignored when parsing
 FREQUENCIES_PREFIX = "characteristic_frequencies"
-FREQUENCY_KEYS = ("contact_angle_deg", "f_s", "f_c", "bpfo", "bpfi", "bsf")
 
 _SECTIONS = {"rotor": "rotor", "model": "model", "simulation": "simulation",
              "faults": "faults"}

@@ -15,9 +15,10 @@ import numpy as np
 
 from .. import interface
 from ..config import to_yaml
+from ..frequencies import CharacteristicFrequencies
 from ..model import EquilibriumError
 from ..model.dynamics import DivergenceError, Samples, Simulator
-from ..monitoring import FAULTS, FaultFrequencies, analyse
+from ..monitoring import FAULTS, analyse
 from . import store
 from .cases import Case, labels
 from .mcap_case import write_mcap
@@ -116,7 +117,7 @@ def _simulate(sim: Simulator, n: int, signals: tuple[str, ...], every: int
 
 
 def _indicators(sim: Simulator, acc: np.ndarray,
-                frequencies: dict[str, dict[str, float]]) -> dict[str, Any]:
+                frequencies: dict[str, CharacteristicFrequencies]) -> dict[str, Any]:
     """``<sensor>.<indicator>`` of :data:`INDICATORS` for the accelerometers' readings ``acc``
     (N × n_s) and the bearings' characteristic ``frequencies`` at the operating contact angle
     (NaN where the analysis cannot run, e.g. at speed 0 or with too few samples:
@@ -127,9 +128,7 @@ def _indicators(sim: Simulator, acc: np.ndarray,
         row: dict[str, Any] = dict.fromkeys(INDICATORS, math.nan)
         row["status"] = ""
         try:
-            freqs = FaultFrequencies(**{k: v for k, v in frequencies[a.bearing].items()
-                                        if k != "contact_angle_deg"})
-            result = analyse(acc[:, i], sim.sample_rate, freqs)
+            result = analyse(acc[:, i], sim.sample_rate, frequencies[a.bearing])
         except ValueError as e:
             errors.append(f"{a.name}: {e}")
         else:

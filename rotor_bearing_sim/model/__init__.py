@@ -12,7 +12,8 @@ Submodules: ``kernel`` (the compiled bearing force, with the faults' ball offset
 characteristic lines), ``studies`` (the paper's sweeps: ``preload_sweep``,
 ``campbell_diagram``, ...).
 """
-from .bearing import Bearing, CharacteristicFrequencies
+from ..frequencies import CharacteristicFrequencies
+from .bearing import Bearing
 from .equilibrium import (
                           EquilibriumError,
                           bearing_displacement,

@@ -7,31 +7,16 @@ produces on the outer ring, in X_s Y_s Z_s, as [Fx, Fy, Fz, Mx, My] (N, N·m).
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import ArrayLike
 from scipy.optimize import brentq
 
 from ..config import BearingConfig, ConfigError, ModelOptions
+from ..frequencies import CharacteristicFrequencies
 from . import kernel
 from .faults import fault_tables
 from .hertz import combined_constant, raceway_constants
-
-
-@dataclass(frozen=True)
-class CharacteristicFrequencies:
-    """Bearing defect frequencies at one shaft speed, Hz (CONVENTIONS.md)."""
-
-    shaft: float  # f_s
-    cage: float  # f_c = f_s/2 (1 − D_b cos α_o / d_m)
-    bpfo: float  # f_o = Nb f_c, outer-race ball pass (variable compliance)
-    bpfi: float  # Nb (f_s − f_c)
-    bsf: float  # d_m/(2 D_b) f_s (1 − (D_b cos α_o / d_m)²)
-
-    def as_dict(self) -> dict[str, float]:
-        return {"f_s": self.shaft, "f_c": self.cage, "f_o": self.bpfo, "bpfi": self.bpfi,
-                "bsf": self.bsf}
 
 
 class Bearing:
@@ -120,13 +105,10 @@ class Bearing:
         """f_s, f_c, BPFO, BPFI, BSF (Hz) at ``speed_rpm`` with the formulas of CONVENTIONS.md
         at ``contact_angle`` (rad; default the free angle α_o, as the kernel's cage speed of
         Eq 19; :meth:`operating_frequencies` uses α_p)."""
-        f_s = speed_rpm / 60.0
         angle = self.free_contact_angle if contact_angle is None else contact_angle
-        nb = self.config.ball_count
-        g = self.config.ball_diameter * math.cos(angle) / self.config.pitch_diameter
-        f_c = 0.5 * (1.0 - g) * f_s
-        bsf = self.config.pitch_diameter / (2.0 * self.config.ball_diameter) * f_s * (1.0 - g * g)
-        return CharacteristicFrequencies(f_s, f_c, nb * f_c, nb * (f_s - f_c), bsf)
+        return CharacteristicFrequencies.from_geometry(
+            speed_rpm / 60.0, self.config.ball_count, self.config.ball_diameter,
+            self.config.pitch_diameter, angle)
 
     def operating_frequencies(self, speed_rpm: float) -> CharacteristicFrequencies:
         """The characteristic frequencies at the operating contact angle α_p of the preloaded

@@ -13,6 +13,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from ..config import SpindleConfig
+from ..frequencies import CharacteristicFrequencies
 from . import kernel
 from .bearing import Bearing
 from .faults import fault_tables
@@ -142,20 +143,15 @@ class Rotor:
         return np.einsum("bji,bj->i", self.transformations, loads)
 
     def characteristic_frequencies(self, speed_rpm: float, bearing: str | None = None
-                                   ) -> dict[str, float]:
-        """f_s, f_c, f_o (BPFO), BPFI, BSF of bearing ``bearing`` (default: the first of
-        bearings.names; bearings of other geometry have other lines), Hz."""
+                                   ) -> CharacteristicFrequencies:
+        """The characteristic frequencies of bearing ``bearing`` (default: the first of
+        bearings.names; bearings of other geometry have other lines) at its free contact
+        angle α_o, Hz."""
         name = self.bearing_names[0] if bearing is None else bearing
-        return self.bearings[self.bearing_names.index(name)].frequencies(speed_rpm).as_dict()
+        return self.bearings[self.bearing_names.index(name)].frequencies(speed_rpm)
 
-    def operating_frequencies(self, speed_rpm: float) -> dict[str, dict[str, float]]:
+    def operating_frequencies(self, speed_rpm: float) -> dict[str, CharacteristicFrequencies]:
         """Every bearing's characteristic frequencies at the operating contact angle α_p
-        (CONVENTIONS.md: where fault bands go), as ``spindle_config`` carries them:
-        {bearing: {contact_angle_deg (deg), f_s, f_c (= FTF), bpfo, bpfi, bsf (Hz)}}."""
-        out = {}
-        for name, b in zip(self.bearing_names, self.bearings):
-            f = b.operating_frequencies(speed_rpm)
-            out[name] = {"contact_angle_deg": math.degrees(b.preload_contact_angle),
-                         "f_s": f.shaft, "f_c": f.cage, "bpfo": f.bpfo, "bpfi": f.bpfi,
-                         "bsf": f.bsf}
-        return out
+        (CONVENTIONS.md: where fault bands go), as ``spindle_config`` carries them."""
+        return {name: b.operating_frequencies(speed_rpm)
+                for name, b in zip(self.bearing_names, self.bearings)}

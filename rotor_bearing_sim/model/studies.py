@@ -387,7 +387,7 @@ def spindle_lines(config: SpindleConfig, speed_rpm: float | None = None, *, harm
     by_freqs: dict[tuple, list[str]] = {}
     for b in rotor.bearings:
         fr = b.frequencies(rpm)
-        by_freqs.setdefault((fr.cage, fr.bpfo, fr.bpfi, fr.bsf), []).append(b.name)
+        by_freqs.setdefault((fr.f_c, fr.bpfo, fr.bpfi, fr.bsf), []).append(b.name)
     try:
         q = static_equilibrium(rotor)
     except EquilibriumError:

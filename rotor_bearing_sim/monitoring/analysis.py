@@ -8,10 +8,11 @@ from dataclasses import dataclass, field
 
 from numpy.typing import ArrayLike
 
+from ..frequencies import CharacteristicFrequencies
 from ..signals import as_signal, check_rate
 from .assessment import Assessment, Thresholds, assess
 from .envelope import EnvelopeSpectrum, band_pass, cepstral_prewhitening, envelope_spectrum
-from .faults import FaultFrequencies, FaultLevel, fault_bands, fault_levels
+from .faults import FaultLevel, fault_bands, fault_levels
 from .indicators import Indicators, indicators
 from .kurtogram import Kurtogram, fast_kurtogram
 
@@ -52,13 +53,13 @@ class Analysis:
         return self.spectrum.band
 
 
-def highest_band_hz(freqs: FaultFrequencies, settings: Settings = Settings()) -> float:
+def highest_band_hz(freqs: CharacteristicFrequencies, settings: Settings = Settings()) -> float:
     """The highest fault-band centre :func:`analyse` looks at, Hz (3 BPFI + f_s by default)."""
     return max(c for families in fault_bands(freqs, settings.harmonics).values()
                for family in families for c in family)
 
 
-def analyse(x: ArrayLike, fs: float, freqs: FaultFrequencies,
+def analyse(x: ArrayLike, fs: float, freqs: CharacteristicFrequencies,
             settings: Settings = Settings(), kurtogram: Kurtogram | None = None,
             band: tuple[float, float] | None = None) -> Analysis:
     """Analyse ``x`` (N ≥ 256, any unit) sampled at ``fs`` Hz from a bearing of characteristic
@@ -67,9 +68,12 @@ def analyse(x: ArrayLike, fs: float, freqs: FaultFrequencies,
     ValueError if fs < 4 × that band (no such band below fs/2). ``kurtogram``: demodulate the
     band of this one (e.g. of an earlier window of the same sensor, at the same fs and
     frequencies) instead of computing it; ``band`` (lo, hi) Hz: demodulate that band instead
-    (the kurtogram is still reported)."""
+    (the kurtogram is still reported). ValueError too for a shaft that does not turn
+    (f_s = 0: no fault bands)."""
     a = as_signal(x, minimum=256)
     check_rate("fs", fs)
+    if not freqs.f_s > 0.0:
+        raise ValueError(f"f_s = {freqs.f_s!r} Hz: the shaft is not turning, no fault bands")
     top = highest_band_hz(freqs, settings)
     if fs < 4.0 * top:
         raise ValueError(f"sample rate {fs:g} Hz too low for the fault bands: needs at least "

@@ -14,8 +14,9 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike
 
-__all__ = ["FAULTS", "BandLevel", "FaultFrequencies", "FaultLevel", "fault_bands",
-           "fault_levels"]
+from ..frequencies import CharacteristicFrequencies
+
+__all__ = ["FAULTS", "BandLevel", "FaultLevel", "fault_bands", "fault_levels"]
 
 #: The faults looked for, by key: (the part, the line's name).
 FAULTS: dict[str, tuple[str, str]] = {"bpfo": ("outer race", "BPFO"),
@@ -24,36 +25,8 @@ FAULTS: dict[str, tuple[str, str]] = {"bpfo": ("outer race", "BPFO"),
                                       "ftf": ("cage", "FTF")}
 
 
-@dataclass(frozen=True)
-class FaultFrequencies:
-    """A bearing's characteristic frequencies at one speed, Hz (CONVENTIONS.md): shaft f_s,
-    cage f_c (= FTF), BPFO, BPFI and ball spin BSF."""
-
-    f_s: float
-    f_c: float
-    bpfo: float
-    bpfi: float
-    bsf: float
-
-    def __post_init__(self) -> None:
-        for name in ("f_s", "f_c", "bpfo", "bpfi", "bsf"):
-            value = getattr(self, name)
-            if not (value > 0.0 and math.isfinite(value)):
-                raise ValueError(f"{name} must be a positive number of Hz, got {value!r}")
-
-    @classmethod
-    def from_geometry(cls, f_s: float, balls: int, ball_diameter: float,
-                      pitch_diameter: float, contact_angle: float = 0.0) -> FaultFrequencies:
-        """From the shaft frequency f_s (Hz), the number of balls, D_b and d_m (m) and the
-        contact angle (rad), with f_c = f_s/2 (1 − D_b cos α / d_m), BPFO = Nb f_c,
-        BPFI = Nb (f_s − f_c), BSF = d_m/(2 D_b) f_s (1 − (D_b cos α / d_m)²)."""
-        g = ball_diameter * math.cos(contact_angle) / pitch_diameter
-        f_c = 0.5 * f_s * (1.0 - g)
-        return cls(f_s, f_c, balls * f_c, balls * (f_s - f_c),
-                   pitch_diameter / (2.0 * ball_diameter) * f_s * (1.0 - g * g))
-
-
-def fault_bands(freqs: FaultFrequencies, harmonics: int = 3) -> dict[str, list[list[float]]]:
+def fault_bands(freqs: CharacteristicFrequencies, harmonics: int = 3
+                ) -> dict[str, list[list[float]]]:
     """Centres (Hz) of each fault's bands by key of :data:`FAULTS`: per harmonic
     k = 1 … ``harmonics`` the list [carrier, sidebands…]: k BPFO; k BPFI, k BPFI ∓ f_s;
     2k BSF, 2k BSF ∓ f_c; k FTF."""
@@ -104,8 +77,9 @@ def _band(f: np.ndarray, s: np.ndarray, centre: float, tolerance: float,
     return BandLevel(centre, float(f[i]), 10.0 * math.log10(float(s[i]) / floor))
 
 
-def fault_levels(f: ArrayLike, S: ArrayLike, freqs: FaultFrequencies, tolerance: float = 0.02,
-                 harmonics: int = 3, floor_width: float = 0.1) -> dict[str, FaultLevel]:
+def fault_levels(f: ArrayLike, S: ArrayLike, freqs: CharacteristicFrequencies,
+                 tolerance: float = 0.02, harmonics: int = 3, floor_width: float = 0.1
+                 ) -> dict[str, FaultLevel]:
     """Level of each fault of :data:`FAULTS` in the spectrum ``S`` (M,) over the uniform
     frequencies ``f`` (M,) Hz (e.g. :func:`.envelope_spectrum`): each band's peak within
     ± ``tolerance`` × its centre (at least 1.5 bins), over the median of S within

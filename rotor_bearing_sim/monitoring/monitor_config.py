@@ -9,15 +9,14 @@ The analysis settings (:class:`~.analysis.Settings`) are those of the offline an
 """
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass, field
 from typing import Any, Mapping, Sequence
 
 from ..config import ConfigError, config_from_yaml, frequencies_from_yaml
+from ..frequencies import CharacteristicFrequencies
 from ..schema import ParamSpec, check, coerce
 from .analysis import Settings
 from .assessment import Thresholds
-from .faults import FaultFrequencies
 
 __all__ = ["ALL_COLUMNS", "BEARING_SPECS", "PARAMETERS", "BearingInput", "MonitorConfig",
            "OrderBearing", "bearing_specs", "bearings_from_spindle_config", "parse"]
@@ -104,7 +103,7 @@ class OrderBearing:
         if not f_s > 0.0:
             return BearingInput(self.name, self.columns, None,
                                 "speed_rpm is 0: the shaft is not turning, nothing analysed")
-        return BearingInput(self.name, self.columns, FaultFrequencies(
+        return BearingInput(self.name, self.columns, CharacteristicFrequencies(
             f_s, self.ftf * f_s, self.bpfo * f_s, self.bpfi * f_s, self.bsf * f_s))
 
 
@@ -115,7 +114,7 @@ class BearingInput:
 
     name: str
     columns: tuple[str, ...]
-    freqs: FaultFrequencies | None
+    freqs: CharacteristicFrequencies | None
     problem: str = ""
 
 
@@ -190,7 +189,7 @@ def bearings_from_spindle_config(text: str) -> list[BearingInput]:
     """The bearings of a ``spindle_config`` text (:func:`rotor_bearing_sim.config.to_yaml`):
     each with its sensors and its characteristic frequencies at the operating contact angle
     (none, with the reason, if the text carries none or the shaft stands still). ConfigError
-    if the text is no configuration."""
+    if the text is no configuration or its frequencies are incomplete."""
     cfg = config_from_yaml(text)
     frequencies = frequencies_from_yaml(text)
     out = []
@@ -200,16 +199,9 @@ def bearings_from_spindle_config(text: str) -> list[BearingInput]:
         if given is None:
             out.append(BearingInput(b.name, columns, None, "spindle_config gives no "
                                     f"characteristic_frequencies.{b.name}"))
-        elif not given.get("f_s", 0.0) > 0.0 or not math.isfinite(given["f_s"]):
+        elif not given.f_s > 0.0:
             out.append(BearingInput(b.name, columns, None, f"speed {cfg.speed_rpm:g} rpm: the "
                                     "shaft is not turning, nothing analysed"))
         else:
-            try:
-                freqs = FaultFrequencies(given["f_s"], given["f_c"], given["bpfo"],
-                                         given["bpfi"], given["bsf"])
-            except (KeyError, ValueError) as e:
-                out.append(BearingInput(b.name, columns, None, "spindle_config: "
-                                        f"characteristic_frequencies.{b.name}: {e}"))
-            else:
-                out.append(BearingInput(b.name, columns, freqs))
+            out.append(BearingInput(b.name, columns, given))
     return out

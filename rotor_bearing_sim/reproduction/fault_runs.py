@@ -15,8 +15,8 @@ from typing import Sequence
 import numpy as np
 
 from ..config import load_config
+from ..frequencies import CharacteristicFrequencies
 from ..model.dynamics import Samples, Simulator
-from ..monitoring import FaultFrequencies
 
 SPEED_RPM = 1000.0  # the default spindle's speed
 SETTLE = 0.2  # s simulated and dropped before a record (past the start-up transient)
@@ -72,11 +72,10 @@ def record(overrides: Overrides, seconds: float, rpm: float = SPEED_RPM,
 
 
 def fault_frequencies(sim: Simulator, rpm: float = SPEED_RPM, bearing: str = BEARING
-                      ) -> FaultFrequencies:
+                      ) -> CharacteristicFrequencies:
     """f_s, f_c, BPFO, BPFI, BSF (Hz) of the simulator's bearing ``bearing`` at α_p, as
     ``spindle_config`` carries them (``Rotor.operating_frequencies``)."""
-    cf = sim.rotor.operating_frequencies(rpm)[bearing]
-    return FaultFrequencies(**{k: cf[k] for k in ("f_s", "f_c", "bpfo", "bpfi", "bsf")})
+    return sim.rotor.operating_frequencies(rpm)[bearing]
 
 
 def accelerometer(sim: Simulator, samples: Samples, name: str) -> np.ndarray:

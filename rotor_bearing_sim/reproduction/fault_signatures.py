@@ -16,7 +16,8 @@ from typing import Callable
 
 import numpy as np
 
-from ..monitoring import FAULTS, Analysis, FaultFrequencies, Settings, analyse
+from ..frequencies import CharacteristicFrequencies
+from ..monitoring import FAULTS, Analysis, Settings, analyse
 from . import fault_runs as runs
 from .checks import Check, held
 from .text import fmt_pct, pct
@@ -60,7 +61,7 @@ class EnvelopeCase:
     kind: str
     conditions: str
     sensor: str
-    frequencies: FaultFrequencies
+    frequencies: CharacteristicFrequencies
     analysis: Analysis
     plain: Analysis
     floor: float
@@ -117,7 +118,7 @@ def _monitor_check(analysis: Analysis, expected: str | None) -> Check:
     return Check("monitor status (default thresholds)", want, f"{a.status}: {a.reason}", ok)
 
 
-def _statements(kind: str, freqs: FaultFrequencies, analysis: Analysis, floor: float
+def _statements(kind: str, freqs: CharacteristicFrequencies, analysis: Analysis, floor: float
                 ) -> tuple[Check, ...]:
     levels, kurt = analysis.levels, analysis.band_passed.kurtosis
     f, S = analysis.spectrum.f, analysis.spectrum.S

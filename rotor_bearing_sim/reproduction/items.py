@@ -16,9 +16,9 @@ from typing import Callable, Mapping
 import numpy as np
 
 from ..config import DOF_NAMES, SpindleConfig
+from ..frequencies import CharacteristicFrequencies
 from ..logs import element_unit
 from ..model import Rotor, modal_analysis, studies
-from ..model.bearing import CharacteristicFrequencies
 from ..model.dynamics import Simulator
 from ..model.rotor import shaft_speed
 from ..model.spectra import Peak, amplitude_spectrum, characteristic_lines, find_peaks, label_peaks
@@ -46,7 +46,7 @@ def nearest(values, x: float) -> int:
 def response_lines(cfg: SpindleConfig) -> dict[str, float]:
     """f_s, f_o, their harmonics up to 4 and the first sidebands (Hz) at the configured speed."""
     kin = _kinematics(cfg)
-    return characteristic_lines(kin.shaft, None, kin.bpfo, harmonics=4, sidebands=1)
+    return characteristic_lines(kin.f_s, None, kin.bpfo, harmonics=4, sidebands=1)
 
 
 # --- Tables 8-10 ------------------------------------------------------------------------------
@@ -170,7 +170,7 @@ def fig6(progress: Progress = _quiet) -> Fig6Result:
     comparisons = (Comparison("period of F_x (s)", paper.FIG6_PERIOD, period),
                    Comparison("1/period (Hz)", paper.FIG6_FREQUENCY, 1.0 / period),
                    Comparison("f_o = Nb f_c (Hz)", paper.FIG6_F_O, kin.bpfo),
-                   Comparison("f_c (Hz)", paper.FIG6_F_C, kin.cage))
+                   Comparison("f_c (Hz)", paper.FIG6_F_C, kin.f_c))
     err = comparisons[0].error_pct
     checks = (Check("Fig 6 period of F_x",
                     f"{paper.FIG6_PERIOD} s ≈ 1/f_o (±{paper.FIG6_PERIOD_TOLERANCE_PCT:g} %)",
@@ -224,7 +224,7 @@ def fig7(progress: Progress = _quiet) -> Fig7Result:
     s = sim.run(int(cases.FIG7_RECORD * rate))
     f, a = amplitude_spectrum(s.q[:, 1], rate)
     kin = _kinematics(cfg)
-    all_lines = characteristic_lines(kin.shaft, None, kin.bpfo, harmonics=4, sidebands=3)
+    all_lines = characteristic_lines(kin.f_s, None, kin.bpfo, harmonics=4, sidebands=3)
     lines = {n: all_lines[n] for n in paper.TABLE_5}
     paper_lines = characteristic_lines(paper.FIG7_F_S, None, paper.FIG7_F_O, harmonics=3,
                                        sidebands=3)
