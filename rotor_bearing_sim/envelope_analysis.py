@@ -72,8 +72,8 @@ def bearing_status(bearing: str, sensors: list[SensorEnvelope]) -> BearingStatus
 class EnvelopeReport:
     """The envelope analysis of ``topic`` over [``start_s``, ``end_s``] (``samples`` rows at
     ``sample_rate_hz``; the columns' ``unit``): ``sensors`` column by column, ``bearings`` by
-    name, the bearings' ``frequencies`` (Hz, at α_p), their ``source`` ('spindle_config' or 'model'), ``band`` the demodulation band if given (None:
-    the Fast Kurtogram's)."""
+    name, the bearings' ``frequencies`` (Hz, at α_p), their ``source`` ('spindle_config' or
+    'model'), ``band`` the demodulation band if given (None: the Fast Kurtogram's)."""
 
     log: str
     topic: str
