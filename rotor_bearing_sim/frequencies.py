@@ -56,8 +56,8 @@ class CharacteristicFrequencies:
         """From an entry as :meth:`as_dict` writes it (the contact angle may be absent);
         KeyError naming a missing line, ValueError for a bad value."""
         angle = entry.get("contact_angle_deg")
-        return cls(*(float(entry[k]) for k in LINE_KEYS),
-                   contact_angle_deg=None if angle is None else float(angle))
+        lines = {k: float(entry[k]) for k in LINE_KEYS}
+        return cls(**lines, contact_angle_deg=None if angle is None else float(angle))
 
     def as_dict(self) -> dict[str, float | None]:
         """{key of :data:`FREQUENCY_KEYS`: value}."""
