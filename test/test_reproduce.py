@@ -15,7 +15,10 @@ from rotor_bearing_sim.config import load_config
 from rotor_bearing_sim.frequencies import CharacteristicFrequencies
 from rotor_bearing_sim.model import Rotor, modal_analysis, studies
 from rotor_bearing_sim.model.spectra import amplitude_spectrum
+from rotor_bearing_sim.monitoring import Settings, Thresholds
+from rotor_bearing_sim.monitoring.faults import FLOOR_WIDTH
 from rotor_bearing_sim.reproduction import cases, fault_signatures, items, paper
+from rotor_bearing_sim.reproduction import fault_report as report
 
 
 def test_the_library_imports_neither_ros_nor_matplotlib():
@@ -372,10 +375,25 @@ def test_spall_lowers_k22_at_bpfo(fault_report):
 
 
 def test_fault_section_writes_markdown_and_figure(fault_report, tmp_path, theory):
-    sec = spindle_reproduce.write_faults(fault_report, str(tmp_path))
+    """The section and its figures; the prose states the monitor's default tolerance, floor
+    and WARN threshold."""
+    sec = report.write_faults(fault_report, str(tmp_path))
     assert sec.checks == fault_report.checks
     text = "\n".join(sec.body)
     assert f"BPFO = {theory.bpfo:.2f} Hz" in text and "| 2×BSF + f_c |" in text
+    tolerance, floor = 100 * Settings().tolerance, 100 * FLOOR_WIDTH
+    assert f"within ±{tolerance:g} % of its centre over the median within ±{floor:g} %" in text
+    assert f"the monitor's {Thresholds().warn_db:g} dB WARN threshold" in text
     assert (tmp_path / "faults_envelope.png").stat().st_size > 20000
     args = spindle_reproduce.build_parser().parse_args(["--out", "x", "--only", "faults"])
     assert args.only == ["faults"]
+
+
+@pytest.mark.parametrize("bins", [1, 9, 45])
+def test_the_expected_noise_peak_is_that_of_exponential_bins(bins):
+    """A noise band's bins of squared envelope are exponential: the mean of their largest
+    over the median, by Monte Carlo, is report.noise_peak_db."""
+    rng = np.random.default_rng(3)
+    draws = rng.exponential(1.0, (40000, bins))
+    expected = 10.0 * math.log10(draws.max(axis=1).mean() / math.log(2.0))
+    assert report.noise_peak_db(bins) == pytest.approx(expected, abs=0.05)

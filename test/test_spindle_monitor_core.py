@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 
 from rotor_bearing_sim.config import ConfigError, SpindleConfig, to_yaml
+from rotor_bearing_sim.frequencies import CharacteristicFrequencies
 from rotor_bearing_sim.monitoring import analysis
 from rotor_bearing_sim.monitoring.monitor import (
     INDICATOR_COLUMNS,
@@ -27,8 +28,9 @@ FREQS = {"contact_angle_deg": 15.0, "f_s": 1000.0 / 60, "f_c": 7.15, "bpfo": 114
 
 
 def spindle_config(speed_rpm: float = 1000.0, **changes: float) -> str:
-    freqs = {k: v * speed_rpm / 1000.0 if k != "contact_angle_deg" else v
-             for k, v in {**FREQS, **changes}.items()}
+    freqs = CharacteristicFrequencies.from_dict(
+        {k: v * speed_rpm / 1000.0 if k != "contact_angle_deg" else v
+         for k, v in {**FREQS, **changes}.items()})
     return to_yaml(SpindleConfig(speed_rpm=speed_rpm),
                    frequencies={"left": freqs, "right": freqs})
 
@@ -341,7 +343,6 @@ def test_the_power_spectrum_and_kurtosis_are_scipys(n):
 
 
 def test_analyse_with_the_kurtogram_of_the_same_signal_is_the_same_analysis():
-    from rotor_bearing_sim.frequencies import CharacteristicFrequencies
     from rotor_bearing_sim.monitoring import analyse
 
     stream = Stream(Monitor(parse({})))

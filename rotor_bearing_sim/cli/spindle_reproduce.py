@@ -19,7 +19,6 @@ import math
 import os
 import sys
 import time
-from dataclasses import dataclass, field
 from typing import Any, Callable, Sequence
 
 import numpy as np
@@ -27,9 +26,9 @@ import numpy as np
 from .. import plots
 from ..config import DOF_NAMES
 from ..logs import element_unit
-from ..monitoring import FAULTS, fault_bands
-from ..reproduction import cases, fault_signatures, items, paper
-from ..reproduction.text import fmt_pct, pct, si
+from ..reproduction import cases, fault_report, items, paper
+from ..reproduction.markdown import Section, mark, statements_table, table
+from ..reproduction.text import fmt_pct, si
 from . import common
 
 PROG = "spindle_reproduce"
@@ -44,15 +43,6 @@ STYLES: dict[str, dict[str, Any]] = {"time_varying": dict(color="tab:red", lw=0.
 
 
 # --- report scaffolding ----------------------------------------------------------------------
-@dataclass
-class Section:
-    """One item of the report: its title, Markdown lines and the summary checks."""
-
-    title: str
-    body: list[str] = field(default_factory=list)
-    checks: tuple[items.Check, ...] = ()
-
-
 class Progress:
     """Progress lines on stderr with the elapsed time."""
 
@@ -73,25 +63,6 @@ class Progress:
 
     def _say(self, text: str) -> None:
         print(f"{PROG}: {self.elapsed():6.1f} s  {text}", file=sys.stderr, flush=True)
-
-
-def table(header: Sequence[str], rows: Sequence[Sequence[object]]) -> list[str]:
-    """A markdown table (a '|' inside a cell is escaped)."""
-    def line(cells) -> str:
-        return "| " + " | ".join(str(c).replace("|", "\\|") for c in cells) + " |"
-
-    return [line(header), "|" + "---|" * len(header)] + [line(row) for row in rows] + [""]
-
-
-def mark(ok: bool | None) -> str:
-    return {True: "yes", False: "**no**", None: "–"}[ok]
-
-
-def statements_table(statements: Sequence[items.Check], what: str = "statement",
-                     reference: str = "paper") -> list[str]:
-    return table([what, reference, "ours", "agrees"],
-                 [[s.name, s.paper, s.ours, "" if s.passed is None else mark(s.passed)]
-                  for s in statements])
 
 
 def micro(value: float) -> str:
@@ -575,171 +546,11 @@ def write_campbell(res: items.CampbellResult, out: str) -> Section:
     return sec
 
 
-# --- bearing faults --------------------------------------------------------------------------
-#: colours of the fault families in the envelope spectra (keys of monitoring.FAULTS)
-FAULT_COLOURS = {"bpfo": "tab:red", "bpfi": "tab:blue", "bsf": "tab:green", "ftf": "tab:purple"}
-
-
-def plot_envelope(ax, case: fault_signatures.EnvelopeCase, f_max: float,
-                  prewhitened: bool = True) -> None:
-    """The squared envelope spectrum of ``case`` (its monitor analysis, or the one without
-    pre-whitening) in dB over its median over 0 … 10 BPFO, up to ``f_max`` Hz, each fault
-    band's centre marked (solid: the fault frequency and its harmonics; dotted: the
-    sidebands) in the colours of FAULT_COLOURS."""
-    a = case.analysis if prewhitened else case.plain
-    f, S = a.spectrum.f, a.spectrum.S
-    floor = float(np.median(S[(f > 0.0) & (f <= fault_signatures.FLOOR_SPAN
-                                           * case.frequencies.bpfo)]))
-    keep = (f > 0.0) & (f <= f_max)
-    db = 10.0 * np.log10(np.maximum(S[keep], 1e-30 * floor) / floor)
-    ax.plot(f[keep], db, color="0.15", lw=0.6)
-    for key, families in fault_bands(case.frequencies).items():
-        for family in families:
-            for i, centre in enumerate(family):
-                ax.axvline(centre, color=FAULT_COLOURS[key], lw=0.9 if i == 0 else 0.7,
-                           ls="-" if i == 0 else ":", alpha=0.55, zorder=0)
-    lo, hi = a.band_hz
-    ax.set_title(f"{case.title} ({case.conditions}): band {lo / 1e3:.2f}–{hi / 1e3:.2f} kHz, "
-                 f"band-passed kurtosis {a.band_passed.kurtosis:.1f}; monitor "
-                 f"{a.assessment.status}: {a.assessment.reason}", loc="left", fontsize=8)
-    ax.set_ylabel("dB re median")
-    ax.set_ylim(min(-10.0, float(np.percentile(db, 1))), max(20.0, float(db.max()) + 5.0))
-    ax.set_xlim(0.0, f_max)
-    ax.grid(True, lw=0.3, alpha=0.5)
-
-
-def _fault_legend(fig) -> None:
-    handles = [plots.plt.Line2D([], [], color=FAULT_COLOURS[k], lw=1.2,
-                                label=f"{line} ({part})" + (", ±f_s" if k == "bpfi" else
-                                                            ", ±f_c" if k == "bsf" else ""))
-               for k, (part, line) in FAULTS.items()]
-    fig.legend(handles=handles, loc="outside lower center", ncol=len(handles), fontsize=9,
-               frameon=False, title="fault frequencies at α_p and harmonics 1–3 (dotted: "
-               "sidebands)", title_fontsize=8)
-
-
-def write_faults(res: fault_signatures.FaultsResult, out: str) -> Section:
-    sec = Section("Bearing faults: envelope spectra of the housing accelerometer",
-                  checks=res.checks)
-    first = next(iter(res.cases.values()))
-    fr, runs = first.frequencies, fault_signatures.runs
-    sec.body += [f"The default spindle (grinding spindle of Table 6) at {runs.SPEED_RPM:g} rpm "
-                 f"with gravity, cage slip {100 * runs.CAGE_SLIP:g} % (both bearings) and "
-                 "accelerometer noise; on the left bearing a spall "
-                 f"{runs.SPALL_WIDTH * 1e3:g} mm wide, {runs.SPALL_DEPTH * 1e6:g} µm deep: on "
-                 "the outer race in the load zone (270°), on the inner race (with "
-                 f"{-runs.CUTTING_FORCE[1]:g} N radial cutting force at the nose, towards the "
-                 "load zone) or on one ball. Sensor "
-                 f"`{first.sensor}` (the housing along the load), {res.record:g} s per case at "
-                 f"{first.analysis.spectrum.f[-1] * 2 / 1e3:g} kHz after "
-                 f"{runs.SETTLE:g} s. Analysis as `rotor_bearing_sim.monitoring.analyse` does "
-                 "it (default `Settings`): cepstral pre-whitening, the band of the Fast "
-                 "Kurtogram (above and at least as wide as the highest fault band), the squared "
-                 "envelope spectrum of the whole record "
-                 f"({1.0 / res.record:g} Hz resolution), each band's peak within ±2 % of its "
-                 "centre over the median within ±10 % (the local floor). Theory "
-                 "(`Bearing.operating_frequencies`, contact angle α_p): "
-                 f"f_s = {fr.f_s:.3f} Hz, FTF = f_c = {fr.f_c:.3f} Hz, BPFO = {fr.bpfo:.2f} Hz, "
-                 f"BPFI = {fr.bpfi:.2f} Hz, BSF = {fr.bsf:.2f} Hz.", "",
-                 "![Envelope spectra](faults_envelope.png)", "",
-                 "The same records without pre-whitening (`Settings(prewhiten=False)`):", "",
-                 "![Envelope spectra without pre-whitening](faults_envelope_plain.png)", ""]
-    rows = []
-    for case in res.cases.values():
-        for a, how in ((case.analysis, "default"), (case.plain, "no pre-whitening")):
-            rows.append([case.title, how, f"{a.band_hz[0] / 1e3:.2f}–{a.band_hz[1] / 1e3:.2f}",
-                         f"{a.raw.kurtosis:.2f}", f"{a.band_passed.kurtosis:.2f}"]
-                        + [f"{a.levels[k].level_db:.1f}" for k in FAULTS]
-                        + [f"{a.assessment.status}: {a.assessment.reason}"])
-    sec.body += ["Per case the monitor's analysis (*default*) and, for comparison, the same "
-                 "with `Settings(prewhiten=False)`; levels in dB over the local floor:", ""]
-    sec.body += table(["case", "analysis", "band (kHz)", "kurtosis raw", "kurtosis band-passed"]
-                      + [f"{line}" for _part, line in FAULTS.values()] + ["monitor"], rows)
-    sec.body += ["Every fault band of the default analysis: the theory's centre, and per case "
-                 "the peak found within ±2 % and its level over the local floor (dB):", ""]
-    cases_ = list(res.cases.values())
-    rows = []
-    for key in FAULTS:
-        names = fault_signatures.band_names(key)
-        for i, name in enumerate(names):
-            bands = [c.analysis.levels[key].bands[i] for c in cases_]
-            rows.append([name, f"{bands[0].centre_hz:.2f}"]
-                        + [f"{b.peak_hz:.2f} ({b.level_db:.1f})" for b in bands])
-    sec.body += table(["band", "theory (Hz)"] + [f"{c.title}: Hz (dB)" for c in cases_], rows)
-    sec.body += [f"For this bearing 2×BSF ({2 * fr.bsf:.2f} Hz) lies "
-                 f"{100 * (1 - 2 * fr.bsf / fr.bpfo):.1f} % below BPFO and 4×BPFO "
-                 f"({4 * fr.bpfo:.2f} Hz) near 3×BPFI ({3 * fr.bpfi:.2f} Hz): a strong line "
-                 "of one fault raises the neighbouring band of another (the skirt of the "
-                 "outer-race spall's BPFO line gives its 2×BSF band "
-                 f"{res.cases['outer_race'].analysis.levels['bsf'].level_db:.0f} dB); the "
-                 "monitor names the strongest fault.", ""]
-    for case in cases_:
-        sec.body += [f"Checks, {case.title} ({case.conditions}):", ""]
-        sec.body += statements_table(case.statements, "check", "theory")
-    h = res.healthy
-    sec.body += [f"### Healthy over {len(h.seeds)} seeds (noise and slip)", ""]
-    sec.body += statements_table(h.checks, "check", "theory")
-    sec.body += ["Highest fault band per seed (dB re local floor): "
-                 + ", ".join(f"{v:.1f}" for v in h.max_db) + f". The issue's ≤ {6:g} dB rule "
-                 "holds for spectra averaged over 1-s segments (1 Hz, test/test_faults.py); "
-                 f"at the monitor's {1.0 / res.record:g} Hz resolution the largest of the "
-                 "~45 noise bins within ±2 % of a band stands about 8 dB above their median, "
-                 "which the monitor's 12 dB WARN threshold allows for.", "",
-                 "Pre-whitening and the ball: the cepstral pre-whitening that keeps a healthy "
-                 "bearing's ball-pass comb out of the monitor's envelope also flattens the "
-                 "ball spall's lines (2×BSF and its ±f_c sidebands stand tens of dB higher "
-                 "without it, see the second figure); its ±f_c sidebands are then only a few "
-                 "dB above the floor, near the 6 dB of the check, and depend on the seed.", ""]
-    sec.body += ["### Waviness (Wardle's rules) and ball diameters", "",
-                 f"Left bearing, amplitude {runs.WAVINESS_AMPLITUDE * 1e6:g} µm, no gravity, "
-                 "no unbalance (a healthy bearing then shows no line); spectrum of the "
-                 "bearing load F_x (radial) or F_z (axial), 2 s.", ""]
-    sec.body += table(["fault", "direction", "rule", "theory (Hz)", "strongest line (Hz)",
-                       "error", "other direction / it", "agrees"],
-                      [[r.fault, r.direction, r.rule, f"{r.expected_hz:.2f}",
-                        f"{r.found_hz:.2f}", fmt_pct(pct(r.found_hz, r.expected_hz)),
-                        "–" if math.isnan(r.other_ratio) else f"{r.other_ratio:.1e}",
-                        mark(r.passed)] for r in res.waviness])
-    k = res.stiffness
-    sec.body += ["### K22 over an outer-race spall", "",
-                 "K^cg_22 (vertical) along 2 s at 1000 rpm with gravity, no slip: healthy vs "
-                 "the spall in the load zone; BPFO line = |FFT|² under a Hann window.", ""]
-    sec.body += table(["run", "K22 min", "K22 peak to valley", "BPFO line (dB re 1 (N/m)²)"],
-                      [[name, si(line.minimum, "N/m"), si(line.peak_to_valley, "N/m"),
-                        f"{line.bpfo_db:.1f}"]
-                       for name, line in (("healthy", k.healthy), ("spall", k.spall))])
-    sec.body += statements_table(k.checks, "check", "theory")
-    sec.body += ["The healthy bearing's balls all stay preloaded, so its varying compliance "
-                 "barely reaches K22: the ratio compares the spall's line with an almost "
-                 "empty bin.", ""]
-
-    for prewhitened, name in ((True, "faults_envelope.png"), (False, "faults_envelope_plain.png")):
-        _envelope_figure(res, prewhitened, os.path.join(out, name))
-    return sec
-
-
-def _envelope_figure(res: fault_signatures.FaultsResult, prewhitened: bool, path: str) -> None:
-    first = next(iter(res.cases.values()))
-    fr = first.frequencies
-    f_max = 1.08 * (3.0 * fr.bpfi + fr.f_s)
-    fig, axes = plots.plt.subplots(len(res.cases), 1, figsize=(13.0, 2.6 * len(res.cases)),
-                                   sharex=True, layout="constrained")
-    for ax, case in zip(axes, res.cases.values()):
-        plot_envelope(ax, case, f_max, prewhitened)
-    axes[-1].set_xlabel("frequency (Hz)")
-    fig.suptitle(f"Squared envelope spectra of the left bearing's housing accelerometer "
-                 f"{first.sensor}, {fault_signatures.runs.SPEED_RPM:g} rpm, {res.record:g} s "
-                 "per case, " + ("as the monitor analyses them (cepstral pre-whitening)"
-                                 if prewhitened else "without pre-whitening"), fontsize=10)
-    _fault_legend(fig)
-    plots.save(fig, path, dpi=100)
-
-
 #: name → the Markdown and figures of its result (the computations: reproduction.items.ITEMS)
 WRITERS: dict[str, Callable[..., Section]] = {
     "tables": write_tables, "fig6": write_fig6, "fig7": write_fig7, "fig8": write_fig8,
     "figs9-11": write_figs9_11, "figs12-13": write_figs12_13, "campbell": write_campbell,
-    "faults": write_faults,
+    "faults": fault_report.write_faults,
 }
 
 

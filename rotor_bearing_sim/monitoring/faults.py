@@ -18,6 +18,8 @@ from ..frequencies import CharacteristicFrequencies
 
 __all__ = ["FAULTS", "BandLevel", "FaultLevel", "fault_bands", "fault_levels"]
 
+#: half-width of a band's local floor, relative to its centre (at least 20 bins)
+FLOOR_WIDTH = 0.1
 #: The faults looked for, by key: (the part, the line's name).
 FAULTS: dict[str, tuple[str, str]] = {"bpfo": ("outer race", "BPFO"),
                                       "bpfi": ("inner race", "BPFI"),
@@ -78,8 +80,8 @@ def _band(f: np.ndarray, s: np.ndarray, centre: float, tolerance: float,
 
 
 def fault_levels(f: ArrayLike, S: ArrayLike, freqs: CharacteristicFrequencies,
-                 tolerance: float = 0.02, harmonics: int = 3, floor_width: float = 0.1
-                 ) -> dict[str, FaultLevel]:
+                 tolerance: float = 0.02, harmonics: int = 3,
+                 floor_width: float = FLOOR_WIDTH) -> dict[str, FaultLevel]:
     """Level of each fault of :data:`FAULTS` in the spectrum ``S`` (M,) over the uniform
     frequencies ``f`` (M,) Hz (e.g. :func:`.envelope_spectrum`): each band's peak within
     ± ``tolerance`` × its centre (at least 1.5 bins), over the median of S within

@@ -1,4 +1,4 @@
-"""The paper reproduction as a library (ROS-free, draws nothing).
+"""The paper reproduction as a library (ROS-free; only :mod:`.fault_report` draws).
 
 - :mod:`.paper`: the paper's numbers, typed once (Tables 8-10, the values quoted with Figs 6,
   7, 11 and 12, Table 5, the cases of Section 3.4.2) and the tolerances of the checks.
@@ -15,6 +15,9 @@
 - :mod:`.checks`: the verdicts (Comparison, Check, the summary of a list of checks);
   :mod:`.lines`: which named lines a spectrum shows; :mod:`.text`: number formats.
 
-``spindle_reproduce`` writes the Markdown report and the figures from these results; the
-general studies they use are :mod:`rotor_bearing_sim.model.studies`.
+- :mod:`.markdown`: a report section and its Markdown tables; :mod:`.fault_report`: the
+  bearing-fault section's Markdown and figures (its prose takes the monitor's defaults).
+
+``spindle_reproduce`` writes the Markdown report and the figures of the other items from these
+results; the general studies they use are :mod:`rotor_bearing_sim.model.studies`.
 """
