@@ -36,6 +36,7 @@ from typing import NamedTuple, Sequence
 import numpy as np
 
 from ..config import ConfigError
+from ..frequencies import LINE_KEYS
 from .analysis import Analysis, analyse, highest_band_hz
 from .assessment import ERROR, OK, WARN
 from .indicators import Indicators, indicators
@@ -211,8 +212,7 @@ class Monitor:
             for column in set(b.columns) | set(before.columns if before else ()):
                 self._restart(column)
             self.events.append(f"{b.name}: " + (b.problem if b.freqs is None else ", ".join(
-                f"{k} {getattr(b.freqs, k):.2f} Hz" for k in ("f_s", "f_c", "bpfo", "bpfi",
-                                                               "bsf"))))
+                f"{k} {getattr(b.freqs, k):.2f} Hz" for k in LINE_KEYS)))
         self._bearings = bearings
         wanted = self.config.columns
         monitored = [(i, s) for b in bearings for i, s in enumerate(b.columns)
