@@ -1,4 +1,4 @@
-"""A bearing's characteristic frequencies, the one type and the one formula (CONVENTIONS.md,
+"""A bearing's characteristic frequencies, the one type and the one formula (docs/conventions.md,
 "Characteristic frequencies"): f_s = Ωs/2π, f_c = f_s/2 (1 − D_b cos α / d_m) (= FTF),
 BPFO = Nb f_c, BPFI = Nb (f_s − f_c), BSF = d_m/(2 D_b) f_s (1 − (D_b cos α / d_m)²).
 

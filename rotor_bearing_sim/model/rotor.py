@@ -152,6 +152,6 @@ class Rotor:
 
     def operating_frequencies(self, speed_rpm: float) -> dict[str, CharacteristicFrequencies]:
         """Every bearing's characteristic frequencies at the operating contact angle α_p
-        (CONVENTIONS.md: where fault bands go), as ``spindle_config`` carries them."""
+        (docs/conventions.md: where fault bands go), as ``spindle_config`` carries them."""
         return {name: b.operating_frequencies(speed_rpm)
                 for name, b in zip(self.bearing_names, self.bearings)}
