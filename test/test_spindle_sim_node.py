@@ -58,6 +58,8 @@ from rotor_bearing_sim.model.dynamics import Simulator  # noqa: E402
 from rotor_bearing_sim.nodes import stop_request  # noqa: E402
 from rotor_bearing_sim.nodes.spindle_sim import SpindleSimNode  # noqa: E402
 
+pytestmark = pytest.mark.ros
+
 FS = 25600.0  # default sample rate, samples/s
 DEPTH = "bearings.left.faults.outer_race.depth"
 ARRAY_TOPICS = (*topics.SAMPLE_TOPICS, *topics.MATRIX_TOPICS)
@@ -558,6 +560,7 @@ def test_pause_reset_and_recovery_from_divergence():
 
 
 # --- console script ---------------------------------------------------------------------------
+@pytest.mark.realtime
 def test_rows_follow_the_sample_rate_in_real_time(procs):
     """At real-time factor 1, the rows published over 10 s of wall time come at the sample
     rate (a line through rows received against receive time: within 1 %), and their total
