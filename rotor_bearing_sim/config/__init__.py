@@ -27,6 +27,7 @@ from ..schema import (  # noqa: F401
 )
 from .faults import (  # noqa: F401
     FAULT_SPECS,
+    SPALL_PARTS,
     SPALL_PROFILES,
     BallSpall,
     BearingFaults,
