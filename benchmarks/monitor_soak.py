@@ -13,9 +13,8 @@ import argparse
 import time
 from collections import Counter
 
-from rotor_bearing_sim.config import SpindleConfig, load_config
+from rotor_bearing_sim.config import load_config
 from rotor_bearing_sim.model.rotor import Rotor
-from rotor_bearing_sim.monitoring import FaultFrequencies
 from rotor_bearing_sim.monitoring.false_alarms import false_alarms_per_window
 from rotor_bearing_sim.monitoring.monitor_config import MonitorConfig
 from rotor_bearing_sim.reproduction.fault_runs import cage_slip
@@ -50,7 +49,7 @@ def main(argv=None) -> int:
     for name, c in counts.items():
         print(f"{name}: " + ", ".join(f"{k} {c[k]}" for k in ("OK", "WARN", "ERROR", "STALE"))
               + f"; highest fault level {highest[name][0]:+.1f} dB ({highest[name][1]})")
-    fs, freqs = cfg.simulation.sample_rate, operating_frequencies(cfg)
+    fs, freqs = cfg.simulation.sample_rate, Rotor(cfg).operating_frequencies(cfg.speed_rpm)
     thresholds = monitor.settings.thresholds
     for label, level in (("WARN", thresholds.warn_db), ("ERROR", thresholds.error_db)):
         expected = 0.0
@@ -62,12 +61,6 @@ def main(argv=None) -> int:
         print(f"theory (Gaussian noise, an upper bound): {expected:.3g} windows at {label} "
               f"(≥ {level:g} dB) expected")
     return 0
-
-
-def operating_frequencies(cfg: SpindleConfig) -> dict[str, FaultFrequencies]:
-    """The bearings' characteristic frequencies at the operating contact angle."""
-    return {b: FaultFrequencies(*(f[k] for k in ("f_s", "f_c", "bpfo", "bpfi", "bsf")))
-            for b, f in Rotor(cfg).operating_frequencies(cfg.speed_rpm).items()}
 
 
 if __name__ == "__main__":

@@ -67,6 +67,10 @@ class DefinitionNotFound(InputError, LookupError):
     """No installed interface file for a type."""
 
 
+class SchemaNotFound(InputError, LookupError):
+    """No installed definition for an interface type (the live view's schemas)."""
+
+
 # --- run-time failures ------------------------------------------------------------------------
 class EquilibriumError(RunFailure):
     """No static equilibrium: Newton did not converge, or a ball would be crushed."""

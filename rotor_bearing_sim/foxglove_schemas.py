@@ -12,16 +12,13 @@ from __future__ import annotations
 
 import re
 
+from .errors import SchemaNotFound
 from .recording.ros2_mcap import SEPARATOR, message_definition, share_directory
 
 ENCODING = "ros2msg"
 _FIELD_TYPE = re.compile(r"^\s*([a-zA-Z0-9_/]+)(?:\[[^\]]*\])?\s+\w", re.MULTILINE)
 _PRIMITIVES = frozenset({"bool", "byte", "char", "float32", "float64", "int8", "uint8", "int16",
                          "uint16", "int32", "uint32", "int64", "uint64", "string", "wstring"})
-
-
-class SchemaNotFound(LookupError):
-    """No installed definition for an interface type."""
 
 
 def topic_schema(type_name: str) -> str:

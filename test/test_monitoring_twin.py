@@ -10,7 +10,7 @@ import pytest
 
 from rotor_bearing_sim.config import load_config
 from rotor_bearing_sim.model.dynamics import Simulator
-from rotor_bearing_sim.monitoring import FaultFrequencies, analyse
+from rotor_bearing_sim.monitoring import analyse
 from rotor_bearing_sim.monitoring.monitor_config import MonitorConfig
 from rotor_bearing_sim.reproduction import fault_runs as runs
 from rotor_bearing_sim.reproduction.monitor_runs import monitored
@@ -25,8 +25,7 @@ def test_healthy_twin_raises_no_warning(speed_rpm):
     loads = sim.run(int(fs)).bearing_loads
     rng = np.random.default_rng(8)
     for b, bearing in enumerate(sim.rotor.bearings):
-        cf = bearing.frequencies(speed_rpm)
-        freqs = FaultFrequencies(cf.shaft, cf.cage, cf.bpfo, cf.bpfi, cf.bsf)
+        freqs = bearing.frequencies(speed_rpm)
         for direction in (0, 1):  # x, y
             x = loads[:, b, direction] - loads[:, b, direction].mean()
             x = x + rng.normal(0.0, 0.1 * x.std(), x.size)
@@ -50,9 +49,7 @@ def test_healthy_twin_with_slip_and_noise_over_20_seeds_warns_at_most_once():
         readings = sim.run(int(2.0 * fs)).accelerometers
         freqs = sim.rotor.operating_frequencies(cfg.speed_rpm)
         for j, sensor in enumerate(cfg.sensors):
-            f = freqs[sensor.bearing]
-            result = analyse(readings[:, j], fs, FaultFrequencies(
-                f["f_s"], f["f_c"], f["bpfo"], f["bpfi"], f["bsf"]))
+            result = analyse(readings[:, j], fs, freqs[sensor.bearing])
             statuses.append((seed, sensor.name, result.assessment.status,
                              result.assessment.reason))
     alarms = [s for s in statuses if s[2] != "OK"]

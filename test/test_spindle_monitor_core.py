@@ -9,7 +9,8 @@ import pytest
 
 from rotor_bearing_sim.config import ConfigError, SpindleConfig, to_yaml
 from rotor_bearing_sim.envelope_analysis import SensorEnvelope, bearing_statuses
-from rotor_bearing_sim.monitoring import FaultFrequencies, analysis
+from rotor_bearing_sim.frequencies import CharacteristicFrequencies
+from rotor_bearing_sim.monitoring import analysis
 from rotor_bearing_sim.monitoring.monitor import (
     INDICATOR_COLUMNS,
     Monitor,
@@ -28,8 +29,9 @@ FREQS = {"contact_angle_deg": 15.0, "f_s": 1000.0 / 60, "f_c": 7.15, "bpfo": 114
 
 
 def spindle_config(speed_rpm: float = 1000.0, **changes: float) -> str:
-    freqs = {k: v * speed_rpm / 1000.0 if k != "contact_angle_deg" else v
-             for k, v in {**FREQS, **changes}.items()}
+    freqs = CharacteristicFrequencies.from_dict(
+        {k: v * speed_rpm / 1000.0 if k != "contact_angle_deg" else v
+         for k, v in {**FREQS, **changes}.items()})
     return to_yaml(SpindleConfig(speed_rpm=speed_rpm),
                    frequencies={"left": freqs, "right": freqs})
 
@@ -342,13 +344,12 @@ def test_the_power_spectrum_and_kurtosis_are_scipys(n):
 
 
 def test_analyse_with_the_kurtogram_of_the_same_signal_is_the_same_analysis():
-    from rotor_bearing_sim.monitoring import FaultFrequencies, analyse
+    from rotor_bearing_sim.monitoring import analyse
 
     stream = Stream(Monitor(parse({})))
     stream.faulty = "left_x"
     x = stream.rows(51200)[:, 1]
-    freqs = FaultFrequencies(FREQS["f_s"], FREQS["f_c"], FREQS["bpfo"], FREQS["bpfi"],
-                             FREQS["bsf"])
+    freqs = CharacteristicFrequencies.from_dict(FREQS)
     fresh = analyse(x, FS, freqs)
     again = analyse(x, FS, freqs, kurtogram=fresh.kurtogram)
     assert again.levels == fresh.levels and again.assessment == fresh.assessment
@@ -365,7 +366,7 @@ def test_the_offline_analysis_applies_the_same_transmission_rule():
     rows = stream.rows(round(2.0 * FS))
     monitor.feed(("t", *SENSORS), rows, stream.now)
     live = {s.name: s for s in monitor.update(stream.now).statuses}
-    freqs = FaultFrequencies(*(FREQS[k] for k in ("f_s", "f_c", "bpfo", "bpfi", "bsf")))
+    freqs = CharacteristicFrequencies.from_dict(FREQS)
     where = {s: s.split("_")[0] for s in SENSORS}
     sensors = [SensorEnvelope(s, where[s], analysis.analyse(rows[:, 1 + i], FS, freqs))
                for i, s in enumerate(SENSORS)]

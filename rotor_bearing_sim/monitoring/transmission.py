@@ -20,10 +20,10 @@ from typing import Mapping, NamedTuple
 
 import numpy as np
 
+from ..frequencies import CharacteristicFrequencies
 from .analysis import Analysis
 from .assessment import ERROR, WARN, Assessment
 from .envelope import band_pass, squared_envelope_spectrum
-from .faults import FaultFrequencies
 
 __all__ = ["TRANSMITTED_DB", "Deciding", "Transmission", "band_level_db", "capped",
            "transmissions"]
@@ -62,7 +62,7 @@ class Deciding(NamedTuple):
     analysis: Analysis
     signal: np.ndarray
     fs: float
-    freqs: FaultFrequencies
+    freqs: CharacteristicFrequencies
 
 
 def transmissions(deciding: Mapping[str, Deciding]) -> dict[str, Transmission]:
