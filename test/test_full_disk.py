@@ -1,9 +1,11 @@
 """The bad-input corpus, full disk: a recorder whose disk fills stops with one error line and
-exit status 1, and the file holds what was written before, readable. The disk is a 2 MB tmpfs
+exit status 1, and the file holds what was written before, readable; a study stops with one
+line and leaves no temporary file. The disk is a 2 MB tmpfs
 (mounting needs root: skipped otherwise)."""
 from __future__ import annotations
 
 import subprocess
+import sys
 import time
 
 import numpy as np
@@ -51,3 +53,21 @@ def test_a_full_disk_stops_the_recorder_with_one_line_and_a_readable_file(
     assert sent * 32_000 > 2_000_000  # it did fill the disk
     readable = RecordingReader(out).verify()
     assert 0 < readable < sent, (readable, sent)
+
+
+def test_a_full_disk_stops_a_study_with_one_line_and_no_partial_file(tmp_path, small_disk):
+    """spindle_dataset on a disk too small for one case: exit 1, one line on stderr naming the
+    case and the cause, no traceback, no temporary file left."""
+    study = tmp_path / "study.yaml"
+    study.write_text("base: grinding_spindle\nduration: 2.0\nsettle: 0.0\n"
+                     "signals: [accelerometers, bearing_loads]\nseed: 1\n"
+                     "vary:\n  speed_rpm: [1000.0, 2000.0]\n")
+    out = small_disk / "out"
+    result = subprocess.run([sys.executable, "-c", "import sys; from rotor_bearing_sim.cli "
+                             "import spindle_dataset as d; sys.exit(d.main(sys.argv[1:]))",
+                             str(study), "--out", str(out), "--workers", "1"],
+                            capture_output=True, text=True, timeout=WAIT_S * 10)
+    lines = result.stderr.strip().splitlines()
+    assert result.returncode == 1, result.stderr
+    assert len(lines) == 1 and "No space left" in lines[0] and "case_0000" in lines[0], lines
+    assert not [p for p in out.rglob("*") if p.name.endswith(".partial")]

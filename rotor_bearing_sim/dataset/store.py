@@ -18,6 +18,7 @@ parameters file, with the bearings' characteristic frequencies).
 """
 from __future__ import annotations
 
+import io
 import json
 import math
 import os
@@ -128,23 +129,25 @@ def write_hdf5(path: Path, case_id: str, config_yaml: str, t: np.ndarray,
     or None for ``t``, values N × columns, column names, units)."""
     import h5py
 
+    image = io.BytesIO()  # built in memory, then written by Python: a full disk is one OSError
+    with h5py.File(image, "w") as f:
+        f.attrs["case_id"] = case_id
+        f.attrs["config_yaml"] = config_yaml
+        _dataset(f, "t", t, ["t"], ["s"]).make_scale("t")
+        for name, (times, values, columns, units) in signals.items():
+            time_scale = f["t"]
+            if times is not None:
+                time_scale = _dataset(f, f"{name}_t", times, ["t"], ["s"])
+                time_scale.make_scale(f"{name}_t")
+            column_scale = f.create_dataset(f"{name}_column", data=list(columns),
+                                            dtype=h5py.string_dtype())
+            column_scale.make_scale(f"{name}_column")
+            d = _dataset(f, name, values, columns, units)
+            d.dims[0].attach_scale(time_scale)
+            d.dims[1].attach_scale(column_scale)
     tmp = partial(path)
     try:
-        with h5py.File(tmp, "w") as f:
-            f.attrs["case_id"] = case_id
-            f.attrs["config_yaml"] = config_yaml
-            _dataset(f, "t", t, ["t"], ["s"]).make_scale("t")
-            for name, (times, values, columns, units) in signals.items():
-                time_scale = f["t"]
-                if times is not None:
-                    time_scale = _dataset(f, f"{name}_t", times, ["t"], ["s"])
-                    time_scale.make_scale(f"{name}_t")
-                column_scale = f.create_dataset(f"{name}_column", data=list(columns),
-                                                dtype=h5py.string_dtype())
-                column_scale.make_scale(f"{name}_column")
-                d = _dataset(f, name, values, columns, units)
-                d.dims[0].attach_scale(time_scale)
-                d.dims[1].attach_scale(column_scale)
+        tmp.write_bytes(image.getbuffer())
         os.replace(tmp, path)
     finally:
         tmp.unlink(missing_ok=True)
