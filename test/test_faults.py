@@ -114,9 +114,9 @@ def test_outer_race_spall_gives_bpfo_and_its_harmonics():
 
 
 def test_inner_race_spall_gives_bpfi_with_shaft_sidebands():
-    """Under a 200 N radial force: BPFI and BPFI ± f_s ≥ 6 dB above their local floor."""
-    sim, s = simulate(runs.spall("inner_race") + SLIP, 10.0,
-                      wrench=(0.0, -200.0, 0.0, 0.0, 0.0))
+    """Under a radial force that makes a load zone (runs.CUTTING_FORCE): BPFI and its load-zone
+    sidebands BPFI ± f_s ≥ 6 dB above their local floor."""
+    sim, s = simulate(runs.spall("inner_race") + SLIP, 10.0, wrench=runs.CUTTING_FORCE)
     freqs = frequencies(sim)
     f, S = averaged_envelope(accelerometer(sim, s, "left_y"), sim.sample_rate)
     bands = fault_levels(f, S, freqs, tolerance=0.01).get("bpfi").bands

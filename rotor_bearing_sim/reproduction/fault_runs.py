@@ -24,7 +24,10 @@ BEARING = "left"  # the defective bearing
 SPALL_WIDTH = 1.0e-3  # m of arc along the race (or the ball)
 SPALL_DEPTH = 2.0e-5  # m; the ball cannot reach deeper than 0.06 mm into a 1 mm spall
 CAGE_SLIP = DEFAULT_CAGE_SLIP  # standard deviation of the cage speed, fraction
-CUTTING_FORCE = (0.0, -200.0, 0.0, 0.0, 0.0)  # N at the cutting nose: radial, into the load zone
+#: N at the cutting nose: radial, towards the load zone. Enough for a load zone (the balls at the
+#: top unloaded): BPFI's ±f_s sidebands are that zone's modulation of the impacts, and at 200 N
+#: the 100 N preload still loads every ball nearly alike (the sidebands under the floor)
+CUTTING_FORCE = (0.0, -500.0, 0.0, 0.0, 0.0)
 QUIET = ("rotor.gravity:=[0.0, 0.0, 0.0]", "rotor.eccentricity_a:=0.0",
          "rotor.eccentricity_b:=0.0")  # no gravity, no unbalance: a healthy bearing is silent
 WAVINESS_AMPLITUDE = 1.0e-7  # m

@@ -156,7 +156,7 @@ def envelope_case(kind: str, seconds: float = RECORD, seed: int = 0,
                   settings: Settings = Settings()) -> EnvelopeCase:
     """The default spindle at 1000 rpm with gravity, 1 % cage slip on both bearings and
     accelerometer noise (``faults.seed`` = ``seed``), a 1 mm × 20 µm spall of ``kind`` on the
-    left bearing (the inner race under the 200 N radial cutting force), ``seconds`` of
+    left bearing (the inner race under the radial cutting force runs.CUTTING_FORCE), ``seconds`` of
     :data:`SENSOR` analysed by the monitor with ``settings`` (and without pre-whitening)."""
     wrench = runs.CUTTING_FORCE if kind == "inner_race" else (0.0,) * 5
     sim, s = runs.record(_overrides(kind, seed), seconds, wrench=wrench)
