@@ -4,6 +4,7 @@ PYTHON ?= python3
 VENV   ?= .venv
 BIN     = $(VENV)/bin
 STAMP   = $(VENV)/.installed
+COMPILED = $(VENV)/.compiled
 
 # DDS traffic stays on this machine; each make run picks its own domain (100-199, from the
 # shell's PID) unless one is given, so parallel runs do not see each other's nodes.
@@ -12,17 +13,15 @@ ifndef ROS_DOMAIN_ID
 ROS_DOMAIN_ID := $(shell echo $$(( $$$$ % 100 + 100 )))
 endif
 export ROS_DOMAIN_ID
-# Compiled kernels are cached per version of their sources (kernel.py, dynamics.py): numba checks
-# only the timestamp of a cached function's own file, not of the kernels inlined into it.
-MODEL_HASH := $(shell cat rotor_bearing_sim/model/kernel.py rotor_bearing_sim/model/dynamics.py | sha1sum | cut -c1-12)
-export NUMBA_CACHE_DIR ?= $(CURDIR)/.numba_cache/$(MODEL_HASH)
+# The compiled kernels' cache is the package's own (rotor_bearing_sim/numba_cache.py: a user cache
+# directory per version of the kernel sources, or NUMBA_CACHE_DIR if set), as for any other use.
 
 DURATION ?= 10
 OUT      ?= demo_output
 
 .PHONY: setup demo test bench soak reproduce clean constraints
 
-setup: $(STAMP)
+setup: $(COMPILED)
 
 # The test environment is pinned: requirements/constraints.txt holds the versions the suite last
 # passed with. `make constraints` re-resolves the ranges in a scratch venv and rewrites it.
@@ -36,6 +35,11 @@ $(STAMP): setup.py requirements/ros-pypi.txt requirements/test.txt requirements/
 	$(BIN)/pip install -q -c requirements/constraints.txt -e . --config-settings editable_mode=compat
 	touch $(STAMP)
 
+# Every kernel compiled once into the cache (progress printed), again after a model source changed.
+$(COMPILED): $(STAMP) $(wildcard rotor_bearing_sim/model/*.py)
+	$(BIN)/python -m rotor_bearing_sim.model.precompile
+	touch $(COMPILED)
+
 constraints:
 	rm -rf .venv-constraints
 	$(PYTHON) -m venv .venv-constraints
@@ -46,21 +50,21 @@ constraints:
 	mv requirements/constraints.txt.new requirements/constraints.txt
 	rm -rf .venv-constraints
 
-demo: $(STAMP)
+demo: $(COMPILED)
 	$(BIN)/spindle_demo --duration $(DURATION) --out $(OUT)
 
-test: $(STAMP)
+test: $(COMPILED)
 	$(BIN)/python -m pytest -q test
 
-bench: $(STAMP)
+bench: $(COMPILED)
 	$(BIN)/spindle_bench
 	$(BIN)/python benchmarks/node_cost.py
 
-reproduce: $(STAMP)
+reproduce: $(COMPILED)
 	$(BIN)/spindle_reproduce --out $(OUT)/reproduction
 
-soak: $(STAMP)
+soak: $(COMPILED)
 	$(BIN)/python benchmarks/soak.py --minutes 10
 
 clean:
-	rm -rf $(VENV) .numba_cache build install log *.egg-info
+	rm -rf $(VENV) build install log *.egg-info

@@ -2,24 +2,17 @@
 
 DDS isolation (before anything imports rclpy): ROS 2 traffic stays on this machine and each test
 run picks its own domain, derived from the PID (100-199, below the 232 limit), unless the caller
-exported one. Numba's compiled kernels are cached in the repository's ``.numba_cache``, per
-version of their sources kernel.py and dynamics.py (as the Makefile does: numba does not see a
-change of a kernel inlined from another file), so that CLI subprocesses start quickly.
+exported one. The compiled kernels' cache is the package's own rule (``rotor_bearing_sim.
+numba_cache``), exported here as NUMBA_CACHE_DIR so that every CLI subprocess shares it.
 """
-import hashlib
 import os
-from pathlib import Path
 
 import pytest
 
-REPO = Path(__file__).resolve().parent.parent
-_MODEL = b"".join((REPO / "rotor_bearing_sim" / "model" / name).read_bytes()
-                  for name in ("kernel.py", "dynamics.py"))
+from rotor_bearing_sim import numba_cache  # noqa: F401  (sets NUMBA_CACHE_DIR)
 
 os.environ.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
 os.environ.setdefault("ROS_DOMAIN_ID", str(100 + os.getpid() % 100))
-os.environ.setdefault("NUMBA_CACHE_DIR",
-                      str(REPO / ".numba_cache" / hashlib.sha1(_MODEL).hexdigest()[:12]))
 
 
 @pytest.fixture

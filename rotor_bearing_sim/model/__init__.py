@@ -11,7 +11,11 @@ Submodules: ``kernel`` (the compiled bearing force, with the faults' ball offset
 ``dynamics`` (``Simulator``, the RK4 integrator), ``spectra`` (amplitude spectra, peaks,
 characteristic lines), ``studies`` (the paper's sweeps: ``preload_sweep``,
 ``campbell_diagram``, ...).
+
+The compiled kernels are cached in the directory :mod:`rotor_bearing_sim.numba_cache` sets,
+imported here before any kernel module.
 """
+from .. import numba_cache  # noqa: F401  (sets NUMBA_CACHE_DIR before a kernel is compiled)
 from .bearing import Bearing, CharacteristicFrequencies
 from .equilibrium import (
                           EquilibriumError,

@@ -1,0 +1,145 @@
+"""Every compiled kernel loaded, or compiled into the numba cache, ahead of need.
+
+``python -m rotor_bearing_sim.model.precompile`` (``make setup`` runs it) compiles every kernel
+the package runs once, printing a line per step; later processes load them from the cache
+(:mod:`rotor_bearing_sim.numba_cache`) in well under a second each. The twin node calls
+:func:`compile_stepping_loops` on a thread while it runs, so that a fault set at run time finds
+its stepping loop loaded. A kernel is compiled for the argument types of its first call, so
+each step runs the code path that uses it (a short :class:`~.dynamics.Simulator` run) rather
+than naming types.
+"""
+from __future__ import annotations
+
+import sys
+import threading
+import time
+from dataclasses import replace
+from typing import Callable, TypeVar
+
+import numpy as np
+from numba.core.registry import CPUDispatcher
+
+from ..config import BearingFaults, SpindleConfig, load_config
+from .dynamics import Simulator
+from .modal import modal_analysis
+
+Progress = Callable[[str], None]
+T = TypeVar("T")
+#: s between the progress lines of a step that is still running (compiling)
+HEARTBEAT_S = 10.0
+
+#: faults that select each stepping loop of the nonlinear model (``Simulator._use_faults``),
+#: with cage slip: race spalls alone, and the general fault kernel (waviness)
+_FAULTS = {
+    "race spalls, cage slip": {"outer_race.depth": 2.0e-5, "cage_slip": 0.01},
+    "waviness, ball spall": {"outer_waviness.orders": [3], "outer_waviness.amplitudes": [1e-7],
+                             "outer_waviness.phases_deg": [0.0], "ball.depth": 1e-5},
+}
+
+
+def _dispatchers() -> list[CPUDispatcher]:
+    return [f for name, m in list(sys.modules.items()) if name.startswith(__package__ + ".")
+            for f in vars(m).values() if isinstance(f, CPUDispatcher)]
+
+
+def cache_counts() -> tuple[int, int]:
+    """(entries loaded from the cache, entries compiled) by this process so far."""
+    kernels = _dispatchers()
+    return (sum(sum(f.stats.cache_hits.values()) for f in kernels),
+            sum(sum(f.stats.cache_misses.values()) for f in kernels))
+
+
+def timed(label: str, progress: Progress, work: Callable[[], T]) -> T:
+    """``work()``, reporting on ``progress`` every :data:`HEARTBEAT_S` while it runs (a long
+    one compiles) and at its end: its wall time and whether it compiled or loaded kernels."""
+    start, (hits, misses) = time.monotonic(), cache_counts()
+    done = threading.Event()
+
+    def heartbeat() -> None:
+        while not done.wait(HEARTBEAT_S):
+            progress(f"{label}: compiling, {time.monotonic() - start:.0f} s so far")
+
+    threading.Thread(target=heartbeat, daemon=True).start()
+    try:
+        result = work()
+    finally:
+        done.set()
+    hits, misses = cache_counts()[0] - hits, cache_counts()[1] - misses
+    how = (f"compiled {_kernels(misses)}" if misses else
+           f"{_kernels(hits)} from the cache" if hits else "already loaded")
+    progress(f"{label}: {time.monotonic() - start:.1f} s ({how})")
+    return result
+
+
+def _kernels(n: int) -> str:
+    return f"{n} kernel" + ("s" if n != 1 else "")
+
+
+def _exercise(config: SpindleConfig) -> Simulator:
+    """Build a simulator of ``config`` and take each of its compiled paths once."""
+    sim = Simulator(config)
+    sim.run(2, matrices_every=1)
+    sim.matrices()
+    return sim
+
+
+def fault_variants(config: SpindleConfig) -> dict[str, SpindleConfig]:
+    """``config`` healthy and with the faults that select each stepping loop (on its first
+    bearing), keyed by a description."""
+    healthy = replace(config, bearings=tuple(replace(b, faults=BearingFaults())
+                                             for b in config.bearings))
+    first = config.bearings[0].name
+    return {"healthy": healthy, **{label: healthy.with_parameters(
+        **{f"bearings.{first}.faults.{k}": v for k, v in faults.items()})
+        for label, faults in _FAULTS.items()}}
+
+
+def compile_stepping_loops(config: SpindleConfig, progress: Progress = print,
+                           prefix: str = "") -> None:
+    """Load (or compile) every stepping loop a twin of ``config`` may switch to when its faults
+    change, with its contact model and sensors: healthy, race spalls with cage slip, and the
+    general fault kernel; a ``progress`` line each."""
+    variants = fault_variants(config)
+    if config.model.contact_model == "quasi_linear":  # one loop for every fault
+        variants = {"every fault": variants["waviness, ball spall"]}
+    for label, cfg in variants.items():
+        timed(f"{prefix}stepping loop, {config.model.contact_model}, {label}", progress,
+              lambda cfg=cfg: _exercise(cfg))
+
+
+def precompile(progress: Progress = print) -> None:
+    """Every kernel of the package, both contact models, with a ``progress`` line per step."""
+    base = load_config()
+    quasi = base.with_parameters(**{"model.contact_model": "quasi_linear"})
+    steps = [("nonlinear", base), ("quasi_linear", quasi)]
+    for n, (contact, cfg) in enumerate(steps, 1):
+        compile_stepping_loops(cfg, progress, f"[{n}/{len(steps) + 1}] ")
+
+        def others(cfg: SpindleConfig = cfg) -> None:
+            sim = Simulator(cfg)
+            sim.derivative(0.0, np.zeros(10))
+            sim.energy()
+        timed(f"[{n}/{len(steps) + 1}] {contact} derivative and energy", progress, others)
+
+    def analyses() -> None:
+        sim = Simulator(base)
+        modal_analysis(sim.rotor, base.speed_rpm)
+        sim.rotor.bearings[0].ball_states(np.zeros(5))
+    timed(f"[{len(steps) + 1}/{len(steps) + 1}] modal analysis, ball states", progress, analyses)
+
+
+def main() -> int:
+    from ..numba_cache import CACHE_DIR
+
+    start = time.monotonic()
+    print(f"compiling the kernels into {CACHE_DIR} (a minute or more the first time)",
+          flush=True)
+    precompile(lambda line: print("  " + line, flush=True))
+    hits, misses = cache_counts()
+    print(f"kernels ready in {time.monotonic() - start:.1f} s: {misses} compiled, {hits} from "
+          "the cache", flush=True)
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
