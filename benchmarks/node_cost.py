@@ -1,14 +1,18 @@
-"""Cost of the ``spindle_sim`` node on the default configuration; prints figures.
+"""Cost of the ``spindle_sim`` node against its bare integrator; prints figures.
 
 1. CPU % of one core at real-time factor 1 over ``--seconds`` (the twin's own user + system
-   time from /proc/<pid>/stat), with no subscriber and with one that takes every array message.
+   time from /proc/<pid>/stat), with no subscriber and with one that takes every array message,
+   each beside the CPU % of the bare integrator (``Simulator.run`` of the same configuration in
+   this process, in the node's batches, no messages) measured right after it, and their ratio:
+   what the node adds to the physics, in a figure that does not move with the machine.
 2. The achieved real-time factor as fast as possible (real_time_factor 0), publishing included,
-   from the twin's /diagnostics, without and with that subscriber.
+   from the twin's /diagnostics, without and with that subscriber, beside the bare
+   integrator's.
 
 The twin runs as the console script in a subprocess, with its default four housing
 accelerometers (``-p NAME:=VALUE`` adds parameters, e.g. ``publish_rate:=100.0``; ``--faulty``
 adds an outer-race spall in the load zone and cage slip on the left bearing); this process is
-the subscriber. Targets at factor 1: at most 7 % of a core with no subscriber, 10 % with one.
+the subscriber. Target at factor 1: the node at most TARGET_RATIO × its bare integrator's CPU.
 
     .venv/bin/python benchmarks/node_cost.py [--seconds 10] [--faulty] [-p NAME:=VALUE ...]
 """
@@ -33,10 +37,13 @@ from rclpy.qos import QoSProfile  # noqa: E402
 from std_msgs.msg import Float64MultiArray  # noqa: E402
 
 from rotor_bearing_sim import interface  # noqa: E402
+from rotor_bearing_sim.config import load_config  # noqa: E402
+from rotor_bearing_sim.model.dynamics import Simulator  # noqa: E402
+from rotor_bearing_sim.nodes.spindle_sim import BATCH_SAMPLES  # noqa: E402
 
 ARRAY_TOPICS = (*interface.SAMPLE_TOPICS, *interface.MATRIX_TOPICS)
-#: at most this CPU % of a core at real-time factor 1, keyed by "a subscriber takes every array"
-TARGET_CPU = {False: 7.0, True: 10.0}
+#: at real-time factor 1 the node costs at most this multiple of its bare integrator's CPU
+TARGET_RATIO = 2.0
 CLOCK_TICKS = os.sysconf("SC_CLK_TCK")
 WARM_UP_S = 3.0  # start-up (imports, compiled-kernel cache) and discovery
 #: --faulty: a 1 mm × 20 µm outer-race spall at 270° (the load zone) and 1.5 % cage slip
@@ -139,6 +146,23 @@ def measure(seconds: float, subscribe: bool, *params: str) -> tuple[float, float
     return 100.0 * (cpu1 - cpu0) / wall, achieved, (bytes1 - bytes0) / wall / 1e6
 
 
+def bare_integrator(seconds: float, *params: str) -> tuple[float, float]:
+    """(CPU % of one core at real-time factor 1, real-time factor on one core) of
+    ``Simulator.run`` for the twin's configuration, ``seconds`` simulated in the node's
+    batches (a publish period's samples, at most BATCH_SAMPLES), this thread's CPU time."""
+    cfg = load_config(None, list(params))
+    sim = Simulator(cfg)
+    sim.run(1)
+    tick = max(1, min(BATCH_SAMPLES, round(sim.sample_rate / cfg.twin.publish_rate)))
+    n = max(1, round(seconds * sim.sample_rate / tick))
+    start = time.thread_time()
+    for _ in range(n):
+        sim.run(tick)
+    cpu = time.thread_time() - start
+    simulated = n * tick / sim.sample_rate
+    return 100.0 * cpu / simulated, simulated / cpu
+
+
 def main(argv=None) -> int:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--seconds", type=float, default=10.0, help="measurement window, s")
@@ -151,18 +175,25 @@ def main(argv=None) -> int:
         args.param = [*FAULTY, *args.param]
     extra = f", {' '.join(args.param)}" if args.param else ""
     print(f"spindle_sim, default configuration (4 accelerometers){extra}, {args.seconds:g} s "
-          f"windows (targets at factor 1: <= {TARGET_CPU[False]:g} % of a core with no "
-          f"subscriber, <= {TARGET_CPU[True]:g} % with one)")
+          f"windows; the bare integrator (Simulator.run, this process) measured after each "
+          f"(target at factor 1: node <= {TARGET_RATIO:g}x its bare integrator's CPU)")
     for factor, label in (("1.0", "real-time factor 1"), ("0.0", "as fast as possible")):
         for subscribe in (False, True):
             cpu, achieved, mbps = measure(args.seconds, subscribe,
                                           f"real_time_factor:={factor}", *args.param)
+            bare_cpu, bare_factor = bare_integrator(args.seconds, *args.param)
             who = "one subscriber taking every array" if subscribe else "no subscriber"
-            missed = factor == "1.0" and cpu > TARGET_CPU[subscribe]
-            print(f"  {label:20s} {who:34s} CPU {cpu:5.1f} % of a core, achieved "
-                  f"{achieved:6.2f}x real time" + (f", {mbps:.1f} MB/s received"
-                                                   if subscribe else "")
-                  + ("  (target missed)" if missed else ""))
+            received = f", {mbps:.1f} MB/s received" if subscribe else ""
+            if factor == "1.0":
+                ratio = cpu / bare_cpu
+                print(f"  {label:20s} {who:34s} CPU {cpu:5.1f} % of a core, bare integrator "
+                      f"{bare_cpu:4.1f} %: {ratio:4.2f}x (target <= {TARGET_RATIO:g}x"
+                      + (", missed" if ratio > TARGET_RATIO else "") + f"); achieved "
+                      f"{achieved:5.2f}x real time{received}")
+            else:
+                print(f"  {label:20s} {who:34s} achieved {achieved:6.2f}x real time, bare "
+                      f"integrator {bare_factor:6.2f}x: {achieved / bare_factor:4.2f} of "
+                      f"it{received}")
     return 0
 
 

@@ -52,7 +52,7 @@ from rotor_bearing_sim.config import (  # noqa: E402
 )
 from rotor_bearing_sim.interface import MatrixArray, SampleArray, unpack  # noqa: E402
 from rotor_bearing_sim.logs import McapLog  # noqa: E402
-from rotor_bearing_sim.model import Rotor  # noqa: E402
+from rotor_bearing_sim.model import Rotor, precompile  # noqa: E402
 from rotor_bearing_sim.model.bearing import Bearing  # noqa: E402
 from rotor_bearing_sim.model.dynamics import Simulator  # noqa: E402
 from rotor_bearing_sim.nodes import stop_request  # noqa: E402
@@ -477,12 +477,20 @@ def test_fault_set_at_runtime_acts_from_the_next_sample_as_offline():
         assert g.set_parameter(DEPTH, 0.0).successful
         wait_until(lambda: g.diagnostics()[1].get("faults") == "none", "fault removed")
         assert config_from_yaml(g.config()) == cfg
+    k = round(since * FS)  # the sample from which the fault acts
+    assert k > round(received * FS)
+    assert k in firsts  # the first sample of a message: the tick after the change
+    assert_as_offline(cfg, faulty, since, loads, acc)
+
+
+def assert_as_offline(cfg, faulty, since: float, loads: np.ndarray, acc: np.ndarray) -> None:
+    """The bearing_loads and accelerometers rows received are the offline simulator's, given
+    ``faulty``'s faults from simulation time ``since`` on (``cfg`` before)."""
     # sample indices: the probe may have missed the first messages
     i_l, i_a = round(loads[0, 0] * FS), round(acc[0, 0] * FS)
     end = min(i_l + loads.shape[0], i_a + acc.shape[0])
-    k = round(since * FS)  # the sample from which the fault acts
-    assert since == pytest.approx(k / FS, abs=1e-6) and k > max(i_l, round(received * FS))
-    assert k in firsts  # the first sample of a message: the tick after the change
+    k = round(since * FS)
+    assert since == pytest.approx(k / FS, abs=1e-6) and k > i_l
     sim = Simulator(cfg)
     before = sim.run(k)
     sim.set_faults(faulty)
@@ -493,6 +501,45 @@ def test_fault_set_at_runtime_acts_from_the_next_sample_as_offline():
     np.testing.assert_allclose(acc[:end - i_a, 1:], ref_acc[i_a:], rtol=1e-9, atol=1e-6)
     # the spall's impacts ring the left housing far above its 0.05 m/s² noise
     assert ref_acc[k:, 1].std() > 10.0 * ref_acc[:k, 1].std()
+
+
+def test_a_fault_set_while_the_stepping_loops_load_waits_for_them_and_no_topic_stalls(
+        monkeypatch):
+    """A fault set before the twin has loaded the stepping loops of the faults (held here, as
+    a cold compilation holds them) is accepted and republished at once but simulated only from
+    the first tick after they are loaded, then exactly as offline; meanwhile the samples keep
+    coming at the requested rate without a gap, and /diagnostics says the fault waits."""
+    release = threading.Event()
+    load = precompile.compile_stepping_loops
+
+    def held(*args, **kwargs):
+        release.wait(WAIT_S)
+        load(*args, **kwargs)
+
+    monkeypatch.setattr(precompile, "compile_stepping_loops", held)
+    cfg = load_config().with_parameters(real_time_factor=2.0)
+    faulty = cfg.with_parameters(**{DEPTH: 2.0e-5})
+    with Graph({"real_time_factor": 2.0}) as g:
+        g.wait_for_span(0.2, topics.ACCELEROMETERS)
+        assert g.set_parameter(DEPTH, 2.0e-5).successful
+        wait_until(lambda: config_from_yaml(g.config()) == faulty, "the fault republished")
+        wait_until(lambda: "once the stepping loops are loaded" in g.diagnostics()[0].message,
+                   "the fault waiting in diagnostics")
+        assert g.diagnostics()[1]["faults"] == "none"
+        held_at, wall = g.latest_t(), time.monotonic()
+        g.wait_for_time(held_at + 1.0)  # the twin runs on while the loops load
+        achieved = (g.latest_t() - held_at) / (time.monotonic() - wall)
+        release.set()
+        wait_until(lambda: g.diagnostics()[1].get("faults") == "left", "the fault simulated")
+        since = float(g.diagnostics()[1]["faults_since_s"])
+        g.wait_for_time(since + 0.3, topics.ACCELEROMETERS)
+        _, pose = g.rows(topics.POSE)
+        _, loads = g.rows(topics.BEARING_LOADS)
+        _, acc = g.rows(topics.ACCELEROMETERS)
+    assert since >= held_at + 1.0
+    assert achieved > 0.5 * 2.0  # real time kept within the load of a shared machine
+    np.testing.assert_allclose(np.diff(pose[:, 0]), 1.0 / FS, rtol=1e-6)  # no gap
+    assert_as_offline(cfg, faulty, since, loads, acc)
 
 
 def test_bad_runtime_faults_are_refused_with_the_reason_and_related_ones_set_together():

@@ -49,6 +49,7 @@ spindle_config message): derived values, ignored.
 from __future__ import annotations
 
 import math
+import threading
 import time
 from dataclasses import replace
 
@@ -66,6 +67,7 @@ from std_msgs.msg import Float64MultiArray, String
 from std_srvs.srv import SetBool, Trigger
 
 from .. import interface as topics
+from .. import numba_cache
 from ..config import (
     BEARING_SPECS,
     FAULT_SPECS,
@@ -93,7 +95,7 @@ from ..interface import (
     bearing_load_columns,
     fault_summary,
 )
-from ..model import EquilibriumError
+from ..model import EquilibriumError, precompile
 from ..model.dynamics import DivergenceError, Simulator
 from ..schema import ConfigError, coerce
 from . import parameters
@@ -132,12 +134,19 @@ class SpindleSimNode(StoppableNode):
         error."""
         super().__init__(NODE_NAME, **node_options)
         self.config = self._declare_parameters(shared_parameters)
+        log = self.get_logger()
+        log.info(f"loading the compiled stepping loop from {numba_cache.CACHE_DIR} (compiled "
+                 "on a first run, a minute or more)")
         try:
-            self._sim = Simulator(self.config)
+            self._sim = precompile.timed("stepping loop", log.info, self._load_simulator)
         except EquilibriumError as e:
             raise ConfigError(f"no static equilibrium for this configuration: {e}") from None
-        self._sim.run(0)  # load the compiled integrator now, not in the first tick
-        self._sim.matrices()
+        # the loops other faults take, loaded on a thread while the twin runs; fault changes
+        # wait for them (_apply_faults), so that no tick stalls on a compilation
+        self._loops_ready = threading.Event()
+        self._faults_due = False  # faults set but not yet simulated
+        threading.Thread(target=self._load_stepping_loops, name="stepping loops",
+                         daemon=True).start()
         twin = self.config.twin
         self._end_index = round(twin.max_duration * self._sim.sample_rate)  # 0: no end
 
@@ -202,6 +211,25 @@ class SpindleSimNode(StoppableNode):
             + "".join(f"; faults on {b.name}: {fault_summary(b.faults)}"
                       for b in self.config.bearings if fault_summary(b.faults)))
 
+    def _load_simulator(self) -> Simulator:
+        """The simulator with its compiled paths loaded now, not in the first tick."""
+        sim = Simulator(self.config)
+        sim.run(0)
+        sim.matrices()
+        return sim
+
+    def _load_stepping_loops(self) -> None:
+        start = time.monotonic()
+        try:
+            precompile.compile_stepping_loops(self.config, self.get_logger().info)
+        except Exception as e:  # e.g. no equilibrium with a fault: then compiled on need
+            self.get_logger().warning(f"loading the stepping loops failed ({e}); a fault set "
+                                      "at run time may pause the twin while it compiles")
+        else:
+            self.get_logger().info(f"stepping loops for every fault ready after "
+                                   f"{time.monotonic() - start:.1f} s")
+        self._loops_ready.set()
+
     def _publisher(self, msg_type, topic: str, qos):
         """A publisher without the default QoS-event handlers (a subscriber with incompatible
         QoS still warns on its side): they are in every executor wait set, and the executor's
@@ -254,17 +282,25 @@ class SpindleSimNode(StoppableNode):
         faults = [b.faults for b in self.config.bearings]
         self.config, self._pending = self._pending, None
         self._sim.speed_rpm = self.config.speed_rpm
-        changed = faults != [b.faults for b in self.config.bearings]
-        if changed:
-            self._sim.set_faults(self.config)  # from the next sample on
-            self._faults_since = self._sim.time
+        self._faults_due = self._faults_due or faults != [b.faults for b in self.config.bearings]
         self._publish_config()
         text = "set " + ", ".join(f"{p.name} = {p.value!r}" for p in params)
-        if changed:
-            t = self._sim.time
-            text += f" from t = {t:.6f} s; faults: " + "; ".join(
-                f"{b.name}: {fault_summary(b.faults, t) or 'none'}" for b in self.config.bearings)
+        if self._faults_due and not self._loops_ready.is_set():
+            text += ("; the faults act once the stepping loops are loaded (compiling, see "
+                     "above)")
         self.get_logger().info(text)
+        self._apply_faults()
+
+    def _apply_faults(self) -> None:
+        """Simulate the faults set from the next sample on, once every stepping loop is loaded
+        (until then they wait: compiling in this thread would stall every topic)."""
+        if not self._faults_due or not self._loops_ready.is_set():
+            return
+        self._faults_due = False
+        self._sim.set_faults(self.config)
+        t = self._faults_since = self._sim.time
+        self.get_logger().info(f"faults from t = {t:.6f} s: " + "; ".join(
+            f"{b.name}: {fault_summary(b.faults, t) or 'none'}" for b in self.config.bearings))
 
     def _publish_config(self) -> None:
         """The configuration with every bearing's characteristic frequencies at α_p."""
@@ -326,6 +362,7 @@ class SpindleSimNode(StoppableNode):
             return
         if self._waiting and not self._subscribed():
             return
+        self._apply_faults()
         twin, sim = self.config.twin, self._sim
         period = 1.0 / twin.publish_rate
         next_tick = now + 1e-9 * (self._tick.time_until_next_call() or 0)
@@ -436,10 +473,13 @@ class SpindleSimNode(StoppableNode):
             level, message = DiagnosticStatus.WARN, "; ".join(warnings)
         elif requested == 0.0:
             message += " (as fast as possible)"
-        faults = {b.name: fault_summary(b.faults, self._sim.time) for b in self.config.bearings}
+        faults = {b.name: fault_summary(b.faults, self._sim.time)
+                  for b in self._sim.config.bearings}  # those simulated
         faults = {name: text for name, text in faults.items() if text}
         if faults and level != DiagnosticStatus.ERROR:
             message += f"; simulated faults on {', '.join(faults)}"
+        if self._faults_due:
+            message += "; faults set, simulated once the stepping loops are loaded"
         values = {
             "real_time_factor": f"{requested:g}",
             "achieved_real_time_factor": f"{achieved:.4g}",
