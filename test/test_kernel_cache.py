@@ -93,7 +93,8 @@ precompile.precompile(lambda line: None)
 before = signatures()
 F = "bearings.left.faults."
 for overrides in ([], ["model.contact_model:=quasi_linear"], ["model.cage_rotation:=false"],
-                  ["model.coupling:=diagonal"], [F + "inner_race.depth:=1e-5"],
+                  ["model.contact_model:=quasi_linear", "model.coupling:=diagonal"],
+                  [F + "inner_race.depth:=1e-5"],
                   [F + "outer_race.depth:=2e-5", F + "outer_race.growth_rate:=1e-4"],
                   [F + "ball.depth:=1e-5"], [F + "ball_diameter_std:=1e-6"],
                   [F + "cage_slip:=0.02", "bearings.right.faults.cage_slip:=0.01"],

@@ -523,8 +523,8 @@ def test_a_fault_set_while_the_stepping_loops_load_waits_for_them_and_no_topic_s
         g.wait_for_span(0.2, topics.ACCELEROMETERS)
         assert g.set_parameter(DEPTH, 2.0e-5).successful
         wait_until(lambda: config_from_yaml(g.config()) == faulty, "the fault republished")
-        wait_until(lambda: "once the stepping loops are loaded" in g.diagnostics()[0].message,
-                   "the fault waiting in diagnostics")
+        wait_until(lambda: "once the stepping loops are loaded" in getattr(
+            g.diagnostics()[0], "message", ""), "the fault waiting in diagnostics")
         assert g.diagnostics()[1]["faults"] == "none"
         held_at, wall = g.latest_t(), time.monotonic()
         g.wait_for_time(held_at + 1.0)  # the twin runs on while the loops load
