@@ -3,23 +3,26 @@
 ``python -m rotor_bearing_sim.model.precompile`` (``make setup`` runs it) compiles every kernel
 the package runs once, printing a line per step; later processes load them from the cache
 (:mod:`rotor_bearing_sim.numba_cache`) in well under a second each. The twin node calls
-:func:`compile_stepping_loops` on a thread while it runs, so that a fault set at run time finds
-its stepping loop loaded. A kernel is compiled for the argument types of its first call, so
-each step runs the code path that uses it (a short :class:`~.dynamics.Simulator` run) rather
-than naming types.
+:func:`compile_stepping_loops` on a thread while it runs (after :class:`ChildCompile` if its
+own loop had to be compiled), so that a fault set at run time finds its stepping loop loaded.
+A kernel is compiled for the argument types of its first call, so each step runs the code path
+that uses it (a short :class:`~.dynamics.Simulator` run) rather than naming types.
 """
 from __future__ import annotations
 
+import argparse
+import os
+import subprocess
 import sys
 import threading
 import time
 from dataclasses import replace
-from typing import Callable, TypeVar
+from typing import Callable, Sequence, TypeVar
 
 import numpy as np
 from numba.core.registry import CPUDispatcher
 
-from ..config import BearingFaults, SpindleConfig, load_config
+from ..config import BearingFaults, SpindleConfig, config_from_yaml, load_config, to_yaml
 from .dynamics import Simulator
 from .modal import modal_analysis
 
@@ -27,6 +30,8 @@ Progress = Callable[[str], None]
 T = TypeVar("T")
 #: s between the progress lines of a step that is still running (compiling)
 HEARTBEAT_S = 10.0
+#: niceness of the child process that compiles the twin's loops (:class:`ChildCompile`)
+CHILD_NICENESS = 10
 
 #: faults that select each stepping loop of the nonlinear model (``Simulator._use_faults``),
 #: with cage slip: race spalls alone, and the general fault kernel (waviness)
@@ -107,6 +112,33 @@ def compile_stepping_loops(config: SpindleConfig, progress: Progress = print,
               lambda cfg=cfg: _exercise(cfg))
 
 
+class ChildCompile:
+    """:func:`compile_stepping_loops` of ``config`` in a child process at lower priority
+    (``python -m rotor_bearing_sim.model.precompile --stepping-loops``, the configuration on
+    its stdin), its progress lines relayed to ``progress`` by :meth:`wait`. Compiling in the
+    twin's own process would share the interpreter lock with its ticks; the child fills the
+    cache, from which the twin then loads the loops in a fraction of a second."""
+
+    def __init__(self, config: SpindleConfig):
+        self.proc = subprocess.Popen(
+            [sys.executable, "-m", __name__, "--stepping-loops"], stdin=subprocess.PIPE,
+            stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+        assert self.proc.stdin is not None
+        self.proc.stdin.write(to_yaml(config))
+        self.proc.stdin.close()
+
+    def wait(self, progress: Progress) -> bool:
+        """Relay the child's lines until it ends; True if it succeeded."""
+        assert self.proc.stdout is not None
+        for line in self.proc.stdout:
+            progress(line.rstrip())
+        return self.proc.wait() == 0
+
+    def stop(self) -> None:
+        if self.proc.poll() is None:
+            self.proc.terminate()
+
+
 def precompile(progress: Progress = print) -> None:
     """Every kernel of the package, both contact models, with a ``progress`` line per step."""
     base = load_config()
@@ -128,7 +160,16 @@ def precompile(progress: Progress = print) -> None:
     timed(f"[{len(steps) + 1}/{len(steps) + 1}] modal analysis, ball states", progress, analyses)
 
 
-def main() -> int:
+def main(argv: Sequence[str] | None = None) -> int:
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p.add_argument("--stepping-loops", action="store_true", help="only the stepping loops of "
+                   "the configuration read from stdin (a params file's text), at lower priority")
+    args = p.parse_args(argv)
+    if args.stepping_loops:
+        os.nice(CHILD_NICENESS)
+        compile_stepping_loops(config_from_yaml(sys.stdin.read()),
+                               lambda line: print(line, flush=True))
+        return 0
     from ..numba_cache import CACHE_DIR
 
     start = time.monotonic()

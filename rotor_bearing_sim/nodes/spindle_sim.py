@@ -137,12 +137,21 @@ class SpindleSimNode(StoppableNode):
         log = self.get_logger()
         log.info(f"loading the compiled stepping loop from {numba_cache.CACHE_DIR} (compiled "
                  "on a first run, a minute or more)")
+        compiled = precompile.cache_counts()[1]
         try:
             self._sim = precompile.timed("stepping loop", log.info, self._load_simulator)
         except EquilibriumError as e:
             raise ConfigError(f"no static equilibrium for this configuration: {e}") from None
-        # the loops other faults take, loaded on a thread while the twin runs; fault changes
-        # wait for them (_apply_faults), so that no tick stalls on a compilation
+        # the loops other faults take, loaded on a thread while the twin runs (compiled first
+        # in a child process if the cache was cold); fault changes wait for them
+        # (_apply_faults), so that no tick stalls on a compilation
+        self._child = None
+        if precompile.cache_counts()[1] > compiled:
+            try:
+                self._child = precompile.ChildCompile(self.config)
+            except OSError as e:
+                log.warning(f"no child process to compile the other stepping loops ({e})")
+        self._stopping = False
         self._loops_ready = threading.Event()
         self._faults_due = False  # faults set but not yet simulated
         threading.Thread(target=self._load_stepping_loops, name="stepping loops",
@@ -219,9 +228,14 @@ class SpindleSimNode(StoppableNode):
         return sim
 
     def _load_stepping_loops(self) -> None:
-        start = time.monotonic()
+        start, log = time.monotonic(), self.get_logger()
         try:
-            precompile.compile_stepping_loops(self.config, self.get_logger().info)
+            if self._child is not None and not self._child.wait(log.info):
+                log.warning("the child process compiling the stepping loops failed: compiling "
+                            "them here")
+            if self._stopping:
+                return
+            precompile.compile_stepping_loops(self.config, log.info)
         except Exception as e:  # e.g. no equilibrium with a fault: then compiled on need
             self.get_logger().warning(f"loading the stepping loops failed ({e}); a fault set "
                                       "at run time may pause the twin while it compiles")
@@ -505,6 +519,9 @@ class SpindleSimNode(StoppableNode):
     def stop(self) -> None:
         self._tick.cancel()
         self._diag.cancel()
+        self._stopping = True
+        if self._child is not None:
+            self._child.stop()
 
     def close(self) -> None:
         """Give reliable subscribers (a recorder) time to acknowledge the last messages."""
