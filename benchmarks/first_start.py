@@ -3,11 +3,12 @@
 The console script in a subprocess at real time, with an empty numba cache (cold: a first run
 after installing or changing the kernels) and with the package's cache (warm, as after
 ``make setup``). An independent probe in this process measures, from the start of the process:
-the first log line, the first sample (``mass_center/pose``); then, after ``--healthy`` s of
-samples, sets an outer-race spall through the parameter service (as ``ros2 param set``) and
-measures the longest wall-time gap between two messages of the pose topic from then on, the
-simulated time lost (the twin's lag behind real time at the end of the window less at the
-fault; 0 if no tick stalled) and when /diagnostics first names the fault.
+the first log line, the first sample (``mass_center/pose``; with the twin's CPU time then);
+then, after ``--healthy`` s of samples, sets an outer-race spall through the parameter service
+(as ``ros2 param set``), waits until /diagnostics names it and ``--after`` s more, and measures
+the longest wall-time gap between two messages of the pose topic from the fault set on, the
+simulated time lost (the twin's lag behind real time at the end less at the fault; 0 if no tick
+stalled) and when /diagnostics first names the fault (cold: once its loop is compiled).
 
     .venv/bin/python benchmarks/first_start.py [--healthy 3] [--after 15] [--warm-only]
 """
@@ -107,16 +108,23 @@ class Run:
         rclpy.try_shutdown(context=self.context)
 
 
+def cpu_seconds(pid: int) -> float:
+    """User + system CPU time of a process, s (/proc/<pid>/stat fields 14, 15)."""
+    fields = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()
+    return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
+
+
 def measure(cache_dir: str, healthy: float, after: float) -> dict:
     run = Run(cache_dir)
     try:
         run.spin_until(lambda: run.poses, START_TIMEOUT_S)
-        first_sample = run.poses[0][0] - run.start
+        first_sample, first_cpu = run.poses[0][0] - run.start, cpu_seconds(run.proc.pid)
         run.spin_until(lambda: run.poses[-1][1] >= healthy, 60.0)
         run.spin_until(run.client.service_is_ready, 60.0)
         lag0 = run.poses[-1][0] - run.poses[-1][1]  # wall − sim at the fault
         set_at = run.set_fault()
-        end = set_at + after
+        run.spin_until(lambda: run.faulted_at is not None, START_TIMEOUT_S)
+        end = time.monotonic() + after
         run.spin_until(lambda: time.monotonic() >= end, after + 60.0)
         after_set = [w for w, _ in run.poses if w >= set_at]
         gap = max(b - a for a, b in zip([set_at, *after_set], after_set))
@@ -124,7 +132,7 @@ def measure(cache_dir: str, healthy: float, after: float) -> dict:
         ready = next((t for t, line in run.log if "stepping loops for every fault ready" in line),
                      None)
         return {"first_log": run.log[0][0] if run.log else float("nan"),
-                "first_sample": first_sample, "loops_ready": ready, "gap": gap, "lost": lost,
+                "first_sample": first_sample, "first_cpu": first_cpu, "loops_ready": ready, "gap": gap, "lost": lost,
                 "fault_seen": (run.faulted_at - set_at) if run.faulted_at else None,
                 "log": [line for _, line in run.log]}
     finally:
@@ -134,12 +142,13 @@ def measure(cache_dir: str, healthy: float, after: float) -> dict:
 def main(argv=None) -> int:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--healthy", type=float, default=3.0, help="simulated s before the fault")
-    p.add_argument("--after", type=float, default=15.0, help="wall s observed after the fault")
+    p.add_argument("--after", type=float, default=10.0, help="wall s observed after the fault "
+                   "is simulated")
     p.add_argument("--warm-only", action="store_true", help="skip the cold start")
     p.add_argument("--log", action="store_true", help="print the twin's log of each run")
     args = p.parse_args(argv)
     print(f"spindle_sim first start and first fault set ({args.healthy:g} s healthy, "
-          f"{args.after:g} s observed after the fault); load average "
+          f"{args.after:g} s observed after the fault is simulated); load average "
           f"{os.getloadavg()[0]:.1f} on {os.cpu_count()} cores")
     runs = [("warm cache", numba_cache.CACHE_DIR or "")]
     cold = None if args.warm_only else tempfile.mkdtemp(prefix="numba_cold_")
@@ -152,7 +161,7 @@ def main(argv=None) -> int:
                      else "not in the log")
             seen = f"{r['fault_seen']:.1f} s" if r["fault_seen"] is not None else "never"
             print(f"  {label}: first log line {r['first_log']:.1f} s, first sample "
-                  f"{r['first_sample']:.1f} s, every fault's loop ready {ready} after start; "
+                  f"{r['first_sample']:.1f} s ({r['first_cpu']:.1f} CPU s), every fault's loop ready {ready} after start; "
                   f"fault set: longest gap between pose messages {1e3 * r['gap']:.0f} ms, "
                   f"simulated time lost {r['lost']:.2f} s, fault in /diagnostics after {seen}")
             if args.log:

@@ -32,7 +32,7 @@ import threading
 import time
 from typing import Sequence
 
-from .. import envelope_analysis, log_analysis, plots
+from .. import envelope_analysis, log_analysis, numba_cache, plots
 from ..config import ConfigError, SpindleConfig, to_yaml
 from ..interface import (
     ACCELERATION_COLUMNS,
@@ -279,6 +279,9 @@ def _record(args, cfg: SpindleConfig, log: str, watcher: Watcher) -> float | Non
         f.write(to_yaml(cfg))  # the effective configuration, overrides included
         params_file = f.name
     nodes: list[subprocess.Popen] = []
+    print(f"{PROG}: starting mcap_recorder, {MONITOR} and spindle_sim; the twin loads its "
+          f"compiled kernels from {numba_cache.CACHE_DIR} (a first run compiles them, a "
+          "minute or more: `make setup` does it ahead)", flush=True)
     try:
         recorder = _start(_node("mcap_recorder", "", f"output:={log}"))  # its default topics
         nodes.append(recorder)
