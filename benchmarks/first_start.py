@@ -132,7 +132,8 @@ def measure(cache_dir: str, healthy: float, after: float) -> dict:
         ready = next((t for t, line in run.log if "stepping loops for every fault ready" in line),
                      None)
         return {"first_log": run.log[0][0] if run.log else float("nan"),
-                "first_sample": first_sample, "first_cpu": first_cpu, "loops_ready": ready, "gap": gap, "lost": lost,
+                "first_sample": first_sample, "first_cpu": first_cpu, "loops_ready": ready,
+                "gap": gap, "lost": lost,
                 "fault_seen": (run.faulted_at - set_at) if run.faulted_at else None,
                 "log": [line for _, line in run.log]}
     finally:
@@ -161,7 +162,8 @@ def main(argv=None) -> int:
                      else "not in the log")
             seen = f"{r['fault_seen']:.1f} s" if r["fault_seen"] is not None else "never"
             print(f"  {label}: first log line {r['first_log']:.1f} s, first sample "
-                  f"{r['first_sample']:.1f} s ({r['first_cpu']:.1f} CPU s), every fault's loop ready {ready} after start; "
+                  f"{r['first_sample']:.1f} s ({r['first_cpu']:.1f} CPU s), every fault's loop "
+                  f"ready {ready} after start; "
                   f"fault set: longest gap between pose messages {1e3 * r['gap']:.0f} ms, "
                   f"simulated time lost {r['lost']:.2f} s, fault in /diagnostics after {seen}")
             if args.log:
