@@ -171,6 +171,10 @@ def test_samples_are_the_state_and_its_right_hand_side():
         d = rotor.damping_matrix(s.q[i], w * s.t[i])
         assert np.abs(s.stiffness[j] - k).max() <= 1e-10 * np.abs(k).max()
         assert np.abs(s.damping[j] - d).max() <= 1e-10 * np.abs(d).max()
+    alone = simulator(*DAMPED, *UNBALANCED, wrench=CUTTING).run(64, 16, damping=False)
+    assert alone.damping is None  # K^cg alone (the twin's stiffness/samples)
+    np.testing.assert_array_equal(alone.matrix_rows, s.matrix_rows)
+    np.testing.assert_array_equal(alone.stiffness, s.stiffness)
 
 
 # --- accuracy against DOP853 -----------------------------------------------------------------

@@ -226,13 +226,12 @@ def _max_deformation(params, work):
 
 
 @njit(**JIT)
-def _matrices_at(q, trig, sv, params, rings, offsets, tmat, work, kout, dout):
-    """K^cg and D^cg (5×5) at q and the angles ``trig`` (see :func:`_angles`)."""
-    qb = np.empty(5)
-    zero = np.zeros(5)
-    fb = np.empty(5)
-    kb = np.empty((5, 5))
-    db = np.empty((5, 5))
+def _matrices_at(q, trig, sv, params, rings, offsets, tmat, work, kout, dout, damping, mats):
+    """K^cg and, if ``damping``, D^cg (5×5) at q and the angles ``trig`` (see
+    :func:`_angles`); ``mats``: 5×5×5 scratch (K^b, D^b, vectors in its last slice)."""
+    kb, db, vec = mats[0], mats[1], mats[4]
+    qb, zero, fb = vec[0], vec[1], vec[2]
+    zero[:] = 0.0
     kout[:, :] = 0.0
     dout[:, :] = 0.0
     for b in range(params.shape[0]):
@@ -240,7 +239,8 @@ def _matrices_at(q, trig, sv, params, rings, offsets, tmat, work, kout, dout):
         bearing_load(params, rings, offsets, work, b, qb, zero, trig[1 + b, 0], trig[1 + b, 1],
                      0.0, fb, kb, db, True)
         _congruence_add(tmat, b, kb, kout)
-        _congruence_add(tmat, b, db, dout)
+        if damping:
+            _congruence_add(tmat, b, db, dout)
     if sv[S_DIAG] != 0.0:
         for i in range(5):
             for k in range(5):
@@ -315,7 +315,8 @@ def _integrate(restoring, offsets_of, state, t0, phi0, h, steps_per_sample, rate
     Sample i is the state at t0 + i·steps_per_sample·h, before the steps that follow it. The
     angles are exact (sin/cos) at each sample and advanced by rotation within it. The four
     stages are written out: no array views are made in the loop. K^cg and D^cg are written to
-    out_k, out_d at the samples whose global index (first + i) is a multiple of ``every`` (> 0).
+    out_k, out_d at the samples whose global index (first + i) is a multiple of ``every`` (> 0);
+    D^cg only if out_d has rows (else K^cg alone, two congruences fewer).
 
     Faults: before each stage the faulted bearings' ball offsets (``fd``; ``offsets_of``:
     :func:`.kernel.fault_offsets` or, for race spalls alone, :func:`.kernel.race_spall_offsets`,
@@ -335,6 +336,7 @@ def _integrate(restoring, offsets_of, state, t0, phi0, h, steps_per_sample, rate
     for b in range(nb):
         faulted = faulted or fd[0][b] != 0.0
     slipping = slip.shape[0] > 0 and sv[S_CAGE] != 0.0
+    damping = out_d.shape[0] > 0  # D^cg recorded with K^cg, or K^cg alone
     mats = np.empty((5, 5, 5))
     kout = np.empty((5, 5))
     dout = np.empty((5, 5))
@@ -413,11 +415,13 @@ def _integrate(restoring, offsets_of, state, t0, phi0, h, steps_per_sample, rate
                                      - sens[m, H_2ZW] * hv[m]
                                      + sens[m, H_NOISE] * out_acc[i, m])
                 if every > 0 and (first + i) % every == 0:
-                    _matrices_at(q, trig_a, sv, params, rings, offsets, tmat, work, kout, dout)
+                    _matrices_at(q, trig_a, sv, params, rings, offsets, tmat, work, kout, dout,
+                                 damping, mats)
                     for m in range(5):
                         for n in range(5):
                             out_k[j, m, n] = kout[m, n]
-                            out_d[j, m, n] = dout[m, n]
+                            if damping:
+                                out_d[j, m, n] = dout[m, n]
                     j += 1
             if not dmax <= maxdef:
                 state[:5] = q
@@ -728,13 +732,14 @@ class Simulator:
                 np.empty(len(self.rotor.bearings)))
         return trig
 
-    def run(self, n_samples: int, matrices_every: int = 0) -> Samples:
+    def run(self, n_samples: int, matrices_every: int = 0, damping: bool = True) -> Samples:
         """Advance ``n_samples`` output samples; returns them (the first is the current state).
 
-        ``matrices_every`` > 0 also records K^cg and D^cg at every sample whose running index
-        (counted since construction, see ``sample_index``) is a multiple of it; 1 = every
-        sample. Raises :class:`DivergenceError` (state left at the last good step; the samples
-        completed before it in ``.samples``)."""
+        ``matrices_every`` > 0 also records K^cg and D^cg (K^cg alone if not ``damping``:
+        ``Samples.damping`` is then None) at every sample whose running index (counted since
+        construction, see ``sample_index``) is a multiple of it; 1 = every sample. Raises
+        :class:`DivergenceError` (state left at the last good step; the samples completed
+        before it in ``.samples``)."""
         n = int(n_samples)
         every = int(matrices_every)
         nb = len(self.rotor.bearings)
@@ -746,7 +751,7 @@ class Simulator:
         rows = (np.flatnonzero((self.sample_index + np.arange(n)) % every == 0) if every > 0
                 else np.empty(0, dtype=np.int64))
         k = np.empty((rows.size, 5, 5))
-        d = np.empty_like(k)
+        d = np.empty_like(k) if damping else np.empty((0, 5, 5))
         acc = self._noise.standard_normal((n, len(self.accelerometers)))  # the noise draws
         slip = self._slip.next(n) if self._slip is not None else np.zeros((0, nb))
         status, done, t_end, dmax = self._integrator(
@@ -760,7 +765,7 @@ class Simulator:
         self.sample_index += done
         m = int(np.searchsorted(rows, done))  # matrix rows among the completed samples
         out = Samples(t[:done], q[:done], qd[:done], qdd[:done], loads[:done],
-                      k[:m] if every > 0 else None, d[:m] if every > 0 else None,
+                      k[:m] if every > 0 else None, d[:m] if every > 0 and damping else None,
                       rows[:m] if every > 0 else None, acc)
         if status == STATUS_CRUSHED:
             raise DivergenceError(f"diverged at t = {t_end:.6f} s: a ball deformation of "
@@ -780,7 +785,8 @@ class Simulator:
                           self.cage_angles, np.zeros(len(self.rotor.bearings)), 0.0,
                           self.shaft_angle, self.time)
         _matrices_at(self.state[:5].copy(), trig, self._sv, self._params, self._rings,
-                     self._offsets, self._tmat, self._work, kout, dout)
+                     self._offsets, self._tmat, self._work, kout, dout, True,
+                     np.empty((5, 5, 5)))
         return kout, dout
 
     def derivative(self, t: float, y: ArrayLike) -> np.ndarray:

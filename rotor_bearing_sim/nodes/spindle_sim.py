@@ -1,10 +1,11 @@
 """spindle_sim: the spindle's digital twin, running in real time on ROS 2 topics.
 
 Simulation time runs at real_time_factor times wall time (0: as fast as the machine allows).
-Every output sample is published once and in order, in blocks of rows, publish_rate messages
-per second: a lower rate costs less CPU, a higher one gives the samples sooner. If the machine
-cannot keep up, simulation time falls behind and /diagnostics says WARN with the achieved
-factor; the samples never have a gap. If the integration diverges, /diagnostics says ERROR and
+Every output sample is published once and in order on each array topic that has subscribers
+(the others cost nothing), in blocks of rows, publish_rate messages per second: a lower rate
+costs less CPU, a higher one gives the samples sooner. If the machine cannot keep up,
+simulation time falls behind and /diagnostics says WARN with the achieved factor; the samples
+never have a gap. If the integration diverges, /diagnostics says ERROR and
 stepping stops until ~/reset.
 
 Example:
@@ -398,16 +399,20 @@ class SpindleSimNode(StoppableNode):
     def _step(self, n: int, deadline: float) -> None:
         """Run up to ``n`` samples (stopping before ``deadline``, monotonic s) and publish
         them."""
-        sim, every = self._sim, self.config.twin.stiffness_decimation
-        pieces, matrices = [], None
+        sim, pieces, matrices = self._sim, [], None
+        # work only for topics someone takes: K^cg of stiffness/samples (never D^cg) and the
+        # latest matrices
+        taken = {name for name, pub in self._pub.items() if pub.get_subscription_count() > 0}
+        every = self.config.twin.stiffness_decimation if topics.STIFFNESS_SAMPLES in taken else 0
         start = time.perf_counter()
         try:
             while n > 1 and time.monotonic() < deadline:
                 batch = min(BATCH_SAMPLES, n - 1)
-                pieces.append(sim.run(batch, every))
+                pieces.append(sim.run(batch, every, damping=False))
                 n -= batch
-            kd = sim.matrices()  # K^cg, D^cg at the state of the sample run next: the latest
-            pieces.append(sim.run(1, every))
+            # K^cg, D^cg at the state of the sample run next: the latest
+            kd = sim.matrices() if taken & set(topics.MATRIX_TOPICS) else None
+            pieces.append(sim.run(1, every, damping=False))
             n -= 1
             matrices = kd
         except DivergenceError as e:
@@ -423,12 +428,15 @@ class SpindleSimNode(StoppableNode):
             self._carry = 0.0
         if done:
             began = time.monotonic()
-            self._publish(pieces, matrices)
+            self._publish(pieces, matrices, taken)
             self._publish_s = time.monotonic() - began
 
-    def _publish(self, pieces, matrices) -> None:
-        """Every sample of ``pieces`` on the sample-array topics, the latest on the others."""
+    def _publish(self, pieces, matrices, taken: set[str]) -> None:
+        """Every sample of ``pieces`` on the sample-array topics ``taken`` (those with
+        subscribers when the tick began), the latest on the others."""
         for topic, (message, part) in self._samples.items():
+            if topic not in taken:  # nothing to deliver: no copy, no serialisation
+                continue
             parts = [part(p) for p in pieces]
             if any(t.size for t, _ in parts):  # stiffness/samples: not in every tick
                 self._pub[topic].publish(message.fill(parts))
