@@ -6,15 +6,16 @@
    this process, in the node's batches, no messages) measured right after it, and their ratio:
    what the node adds to the physics, in a figure that does not move with the machine.
 2. The achieved real-time factor as fast as possible (real_time_factor 0), publishing included,
-   from the twin's /diagnostics, without and with that subscriber, beside the bare
-   integrator's.
+   from the twin's /diagnostics, without and with that subscriber, and the simulated seconds
+   per CPU second of the node beside the bare integrator's (their ratio: the cost ratio).
 
 The twin runs as the console script in a subprocess, with its default four housing
 accelerometers (``-p NAME:=VALUE`` adds parameters, e.g. ``publish_rate:=100.0``; ``--faulty``
 adds an outer-race spall in the load zone and cage slip on the left bearing); this process is
 the subscriber. Target at factor 1: the node at most TARGET_RATIO × its bare integrator's CPU.
 
-    .venv/bin/python benchmarks/node_cost.py [--seconds 10] [--faulty] [-p NAME:=VALUE ...]
+    .venv/bin/python benchmarks/node_cost.py [--seconds 10] [--faulty] [--real-time-only]
+        [-p NAME:=VALUE ...]
 """
 from __future__ import annotations
 
@@ -170,6 +171,8 @@ def main(argv=None) -> int:
                    help="a further parameter of the twin (repeatable)")
     p.add_argument("--faulty", action="store_true", help="add an outer-race spall and cage "
                    "slip on the left bearing: " + " ".join(FAULTY))
+    p.add_argument("--real-time-only", action="store_true",
+                   help="only the runs at real-time factor 1")
     args = p.parse_args(argv)
     if args.faulty:
         args.param = [*FAULTY, *args.param]
@@ -177,7 +180,8 @@ def main(argv=None) -> int:
     print(f"spindle_sim, default configuration (4 accelerometers){extra}, {args.seconds:g} s "
           f"windows; the bare integrator (Simulator.run, this process) measured after each "
           f"(target at factor 1: node <= {TARGET_RATIO:g}x its bare integrator's CPU)")
-    for factor, label in (("1.0", "real-time factor 1"), ("0.0", "as fast as possible")):
+    factors = (("1.0", "real-time factor 1"), ("0.0", "as fast as possible"))
+    for factor, label in factors[:1] if args.real_time_only else factors:
         for subscribe in (False, True):
             cpu, achieved, mbps = measure(args.seconds, subscribe,
                                           f"real_time_factor:={factor}", *args.param)
@@ -190,10 +194,11 @@ def main(argv=None) -> int:
                       f"{bare_cpu:4.1f} %: {ratio:4.2f}x (target <= {TARGET_RATIO:g}x"
                       + (", missed" if ratio > TARGET_RATIO else "") + f"); achieved "
                       f"{achieved:5.2f}x real time{received}")
-            else:
-                print(f"  {label:20s} {who:34s} achieved {achieved:6.2f}x real time, bare "
-                      f"integrator {bare_factor:6.2f}x: {achieved / bare_factor:4.2f} of "
-                      f"it{received}")
+            else:  # per CPU second: the machine's other load does not count
+                per_cpu = achieved / (cpu / 100.0)
+                print(f"  {label:20s} {who:34s} achieved {achieved:6.2f}x real time at "
+                      f"{cpu:5.1f} % of a core: {per_cpu:5.1f} simulated s per CPU s, bare "
+                      f"integrator {bare_factor:5.1f}: {bare_factor / per_cpu:4.2f}x{received}")
     return 0
 
 
