@@ -17,6 +17,7 @@ import sys
 import threading
 import time
 from dataclasses import replace
+from functools import partial
 from typing import Callable, Sequence, TypeVar
 
 import numpy as np
@@ -35,7 +36,7 @@ CHILD_NICENESS = 10
 
 #: faults that select each stepping loop of the nonlinear model (``Simulator._use_faults``),
 #: with cage slip: race spalls alone, and the general fault kernel (waviness)
-_FAULTS = {
+_FAULTS: dict[str, dict[str, object]] = {
     "race spalls, cage slip": {"outer_race.depth": 2.0e-5, "cage_slip": 0.01},
     "waviness, ball spall": {"outer_waviness.orders": [3], "outer_waviness.amplitudes": [1e-7],
                              "outer_waviness.phases_deg": [0.0], "ball.depth": 1e-5},
@@ -109,7 +110,7 @@ def compile_stepping_loops(config: SpindleConfig, progress: Progress = print,
         variants = {"every fault": variants["waviness, ball spall"]}
     for label, cfg in variants.items():
         timed(f"{prefix}stepping loop, {config.model.contact_model}, {label}", progress,
-              lambda cfg=cfg: _exercise(cfg))
+              partial(_exercise, cfg))
 
 
 class ChildCompile:
