@@ -2,7 +2,7 @@
 stiffness K^b, ball loads and contact angles there (Section 3.1, Eqs 25-31, Appendix A).
 
 "Carrying a load L" means the displacement q^b at which the elastic load on the outer ring
-F^b(q^b) equals L (CONVENTIONS.md): L is the total, any preload reaction included.
+F^b(q^b) equals L (docs/conventions.md): L is the total, any preload reaction included.
 """
 from __future__ import annotations
 
@@ -13,7 +13,7 @@ from typing import Sequence
 import numpy as np
 
 from ..config import DOF_NAMES, LOAD_NAMES, global_spec
-from ..model import Bearing, EquilibriumError, bearing_displacement
+from ..model import Bearing, bearing_displacement
 from .common import UsageError, config_from_args, finite_float, parser, print_json, run
 from .spindle_modes import MATRIX_UNITS, format_matrix, format_vector
 
@@ -107,7 +107,7 @@ def _main(argv) -> int:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    return run(PROG, lambda: _main(argv), failures=(EquilibriumError,))
+    return run(PROG, lambda: _main(argv))
 
 
 if __name__ == "__main__":

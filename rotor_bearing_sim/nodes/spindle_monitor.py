@@ -5,8 +5,8 @@ spindle_config (bearings, sensor → bearing map, characteristic frequencies at 
 contact angle, so the fault bands follow a speed change). For a real sensor topic, the
 bearings, their columns and fault orders are parameters instead (bearings.names, at
 speed_rpm). Every update_period it analyses the last window_s of each sensor (squared
-envelope spectrum of the band the Fast Kurtogram chooses, fault levels above the local floor:
-the library rotor_bearing_sim.monitoring) and publishes:
+envelope spectra of the band the Fast Kurtogram chooses, pre-whitened and raw, fault levels
+above the local floor: the library rotor_bearing_sim.monitoring) and publishes:
 
     monitor/indicators         one row per sensor (rows labelled with the sensor names):
                                t,rms,peak,crest,kurtosis,band_lo_hz,band_hi_hz,bpfo_db,
@@ -23,7 +23,7 @@ naming it and a throttled warning, never a fault status; the monitor recovers wh
 returns.
 
 Example:
-    spindle_monitor --ros-args -p window_s:=2.0 -p warn_db:=12.0
+    spindle_monitor --ros-args -p window_s:=2.0 -p warn_db:=15.0
     spindle_monitor --ros-args -p topic:=/vibration -p bearings.names:="['de']" \
         -p bearings.de.columns:="['de_accel']" -p bearings.de.bpfo:=3.5848 \
         -p bearings.de.bpfi:=5.4152 -p bearings.de.bsf:=2.357 -p bearings.de.ftf:=0.39828 \
@@ -38,7 +38,6 @@ import numpy as np
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from rcl_interfaces.msg import SetParametersResult
 from rclpy.clock import Clock, ClockType
-from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from std_msgs.msg import Float64MultiArray, String
 
 from .. import interface
@@ -47,6 +46,7 @@ from ..monitoring.monitor import INDICATOR_COLUMNS, STALE, Monitor, Update, indi
 from ..monitoring.monitor_config import BEARING_SPECS, PARAMETERS, bearing_specs, parse
 from ..schema import check, coerce
 from . import parameters
+from .qos import ARRAYS, LATCHED
 from .runtime import StoppableNode, run, usage
 
 NODE_NAME = "spindle_monitor"
@@ -55,11 +55,6 @@ LEVELS = {OK: DiagnosticStatus.OK, WARN: DiagnosticStatus.WARN,
           ERROR: DiagnosticStatus.ERROR, STALE: DiagnosticStatus.STALE}
 #: the same input problem is logged at most this often, s
 WARN_EVERY_S = 10.0
-#: subscription history of the sample topic (the twin keeps 100 messages for a reliable reader)
-DEPTH = 100
-LATCHED = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
-                     durability=DurabilityPolicy.TRANSIENT_LOCAL)
-SAMPLES = QoSProfile(depth=DEPTH, reliability=ReliabilityPolicy.RELIABLE)
 
 
 class SpindleMonitorNode(StoppableNode):
@@ -79,7 +74,7 @@ class SpindleMonitorNode(StoppableNode):
         self._logged: dict[str, float] = {}  # problem key → when it was last logged
         self._levels: dict[str, str] = {}  # bearing → the level last published
         self.create_subscription(Float64MultiArray, self.config.topic, self._on_samples,
-                                 SAMPLES)
+                                 ARRAYS)
         if not self.config.bearings:
             self.create_subscription(String, self.config.config_topic, self._on_config,
                                      LATCHED)
