@@ -126,3 +126,13 @@ def test_after_precompiling_ordinary_use_compiles_nothing():
                          timeout=900)
     assert out.returncode == 0, out.stderr
     assert json.loads(out.stdout) == {}
+
+
+def test_a_bad_configuration_for_the_child_compile_is_one_line_and_exit_2():
+    for text, words in (("a: [1", "not valid YAML"),
+                        ("spindle_sim: {ros__parameters: {speed_rpm: -5.0}}", "speed_rpm")):
+        out = subprocess.run([sys.executable, "-m", "rotor_bearing_sim.model.precompile",
+                              "--stepping-loops"], input=text, capture_output=True, text=True,
+                             timeout=120)
+        assert out.returncode == 2 and words in out.stderr
+        assert len(out.stderr.strip().splitlines()) == 1 and "Traceback" not in out.stderr

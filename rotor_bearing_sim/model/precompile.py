@@ -24,6 +24,7 @@ import numpy as np
 from numba.core.registry import CPUDispatcher
 
 from ..config import BearingFaults, SpindleConfig, config_from_yaml, load_config, to_yaml
+from ..errors import EXIT_USAGE, InputError
 from .dynamics import Simulator
 from .modal import modal_analysis
 
@@ -162,14 +163,20 @@ def precompile(progress: Progress = print) -> None:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p = argparse.ArgumentParser(prog=f"python -m {__name__}",
+                                description=__doc__.splitlines()[0])
     p.add_argument("--stepping-loops", action="store_true", help="only the stepping loops of "
                    "the configuration read from stdin (a params file's text), at lower priority")
     args = p.parse_args(argv)
     if args.stepping_loops:
         os.nice(CHILD_NICENESS)
-        compile_stepping_loops(config_from_yaml(sys.stdin.read()),
-                               lambda line: print(line, flush=True))
+        try:
+            config = config_from_yaml(sys.stdin.read())
+        except InputError as e:
+            print(f"{p.prog}: error: the configuration on stdin: {' '.join(str(e).split())}",
+                  file=sys.stderr)
+            return EXIT_USAGE
+        compile_stepping_loops(config, lambda line: print(line, flush=True))
         return 0
     from ..numba_cache import CACHE_DIR
 
