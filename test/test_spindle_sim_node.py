@@ -65,6 +65,8 @@ OTHER_TOPICS = {topics.POSE_STAMPED: PoseStamped, topics.CLOCK: Clock,
                 topics.DIAGNOSTICS: DiagnosticArray}
 #: no unbalance (its f_s line would blur the balance and the ball-pass spectrum)
 BALANCED = {"rotor.eccentricity_a": 0.0, "rotor.eccentricity_b": 0.0}
+#: the bearings without the default cage slip (a healthy twin's /diagnostics say faults none)
+NO_SLIP = {"bearings.left.faults.cage_slip": 0.0, "bearings.right.faults.cage_slip": 0.0}
 #: a load zone: 5 balls, light preload, 200 N radial load, so K^cg varies visibly at f_o
 LOAD_ZONE = {**BALANCED, "bearings.left.ball_count": 5, "bearings.right.ball_count": 5,
              "bearings.left.preload": 70.0, "bearings.right.preload": 70.0,
@@ -456,9 +458,9 @@ def test_fault_set_at_runtime_acts_from_the_next_sample_as_offline():
     twin's bearing loads and accelerometers are those of the offline simulator given the same
     fault from the first sample of the next message on (healthy until then); the fault is
     republished in spindle_config and named in /diagnostics; removing it heals the bearing."""
-    cfg = load_config().with_parameters(real_time_factor=2.0)
+    cfg = load_config().with_parameters(real_time_factor=2.0, **NO_SLIP)
     faulty = cfg.with_parameters(**{DEPTH: 2.0e-5})
-    with Graph({"real_time_factor": 2.0}) as g:
+    with Graph({"real_time_factor": 2.0, **NO_SLIP}) as g:
         g.wait_for_span(0.2, topics.ACCELEROMETERS)
         wait_until(lambda: g.diagnostics()[1].get("faults") == "none", "healthy diagnostics")
         received = g.latest_t(topics.BEARING_LOADS)
@@ -517,9 +519,9 @@ def test_a_fault_set_while_the_stepping_loops_load_waits_for_them_and_no_topic_s
         load(*args, **kwargs)
 
     monkeypatch.setattr(precompile, "compile_stepping_loops", held)
-    cfg = load_config().with_parameters(real_time_factor=2.0)
+    cfg = load_config().with_parameters(real_time_factor=2.0, **NO_SLIP)
     faulty = cfg.with_parameters(**{DEPTH: 2.0e-5})
-    with Graph({"real_time_factor": 2.0}) as g:
+    with Graph({"real_time_factor": 2.0, **NO_SLIP}) as g:
         g.wait_for_span(0.2, topics.ACCELEROMETERS)
         assert g.set_parameter(DEPTH, 2.0e-5).successful
         wait_until(lambda: config_from_yaml(g.config()) == faulty, "the fault republished")
@@ -546,7 +548,7 @@ def test_bad_runtime_faults_are_refused_with_the_reason_and_related_ones_set_tog
     """A ball index beyond ball_count, a negative depth, waviness orders without their
     amplitudes are refused naming the parameter; orders, amplitudes and phases set in one
     atomic call are taken; the sensor parameters are read-only."""
-    with Graph({"real_time_factor": 0.5}) as g:
+    with Graph({"real_time_factor": 0.5, **NO_SLIP}) as g:
         wait_until(lambda: g.count(topics.CONFIG) >= 1, "spindle_config")
         orders = "bearings.left.faults.outer_waviness.orders"
         for name, value, words in (
