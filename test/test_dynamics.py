@@ -171,10 +171,6 @@ def test_samples_are_the_state_and_its_right_hand_side():
         d = rotor.damping_matrix(s.q[i], w * s.t[i])
         assert np.abs(s.stiffness[j] - k).max() <= 1e-10 * np.abs(k).max()
         assert np.abs(s.damping[j] - d).max() <= 1e-10 * np.abs(d).max()
-    alone = simulator(*DAMPED, *UNBALANCED, wrench=CUTTING).run(64, 16, damping=False)
-    assert alone.damping is None  # K^cg alone (the twin's stiffness/samples)
-    np.testing.assert_array_equal(alone.matrix_rows, s.matrix_rows)
-    np.testing.assert_array_equal(alone.stiffness, s.stiffness)
 
 
 # --- accuracy against DOP853 -----------------------------------------------------------------
@@ -344,6 +340,16 @@ def test_divergence_guard_catches_a_non_finite_state():
     sim.state[3] = np.nan
     with pytest.raises(DivergenceError, match="no longer finite"):
         sim.run(10)
+
+
+def test_stiffness_recorded_alone_is_the_one_recorded_with_the_damping():
+    """K^cg without D^cg (the twin's stiffness/samples): the same rows and values, no D^cg."""
+    both = simulator(*DAMPED, *UNBALANCED, wrench=CUTTING).run(64, 16)
+    alone = simulator(*DAMPED, *UNBALANCED, wrench=CUTTING).run(64, 16, damping=False)
+    assert alone.damping is None and both.damping is not None
+    np.testing.assert_array_equal(alone.matrix_rows, [0, 16, 32, 48])
+    np.testing.assert_array_equal(alone.stiffness, both.stiffness)
+    np.testing.assert_array_equal(alone.q, both.q)
 
 
 def test_batches_split_anywhere_give_the_same_samples():
