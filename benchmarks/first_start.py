@@ -78,7 +78,7 @@ class Run:
     def _on_diag(self, msg) -> None:
         for status in msg.status:
             values = {kv.key: kv.value for kv in status.values}
-            if values.get("faults") == "left" and self.faulted_at is None:
+            if "spall" in values.get("faults.left", "") and self.faulted_at is None:
                 self.faulted_at = time.monotonic()
 
     def spin_until(self, predicate, timeout: float) -> None:
