@@ -18,17 +18,20 @@ export ROS_DOMAIN_ID
 
 DURATION ?= 10
 OUT      ?= demo_output
+# the demo's Foxglove live view (spindle_live on ws://127.0.0.1:$(LIVE_PORT)); empty: none
+LIVE_PORT ?= 8765
 
-.PHONY: setup demo test bench soak reproduce clean constraints
+.PHONY: setup demo test test-fast bench soak reproduce clean constraints
 
 setup: $(COMPILED)
 
 # The test environment is pinned: requirements/constraints.txt holds the versions the suite last
 # passed with. `make constraints` re-resolves the ranges in a scratch venv and rewrites it.
-REQUIREMENTS = -r requirements/ros-pypi.txt -r requirements/test.txt -r requirements/dataset.txt
+REQUIREMENTS = -r requirements/ros-pypi.txt -r requirements/test.txt -r requirements/dataset.txt \
+	-r requirements/live.txt
 
 $(STAMP): setup.py requirements/ros-pypi.txt requirements/test.txt requirements/dataset.txt \
-		requirements/constraints.txt
+		requirements/live.txt requirements/constraints.txt
 	$(PYTHON) -m venv $(VENV)
 	$(BIN)/pip install -q --upgrade pip
 	$(BIN)/pip install -q -c requirements/constraints.txt $(REQUIREMENTS)
@@ -51,10 +54,14 @@ constraints:
 	rm -rf .venv-constraints
 
 demo: $(COMPILED)
-	$(BIN)/spindle_demo --duration $(DURATION) --out $(OUT)
+	$(BIN)/spindle_demo --duration $(DURATION) --out $(OUT) $(if $(LIVE_PORT),--live-port $(LIVE_PORT))
 
+# every test, the 25 slowest named; test-fast: the quick ones (markers in setup.cfg)
 test: $(COMPILED)
-	$(BIN)/python -m pytest -q test
+	$(BIN)/python -m pytest -q --durations=25 test
+
+test-fast: $(COMPILED)
+	$(BIN)/python -m pytest -q -m "not (slow or ros or realtime or packaging)" test
 
 bench: $(COMPILED)
 	$(BIN)/spindle_bench

@@ -16,6 +16,7 @@ from typing import Any, Mapping
 import yaml
 
 from .errors import ConfigError
+from .safe_yaml import LimitedLoader
 
 #: parameters every ROS 2 node has; accepted and ignored by the schemas
 ROS_BUILTIN_PARAMETERS = ("use_sim_time", "start_type_description_service")
@@ -26,9 +27,10 @@ def is_builtin(name: str) -> bool:
     return name in ROS_BUILTIN_PARAMETERS or name.startswith("qos_overrides.")
 
 
-class _Loader(yaml.SafeLoader):
+class _Loader(LimitedLoader):
     """YAML 1.1 loader that reads scalars as the ROS 2 parameter parser does: ``18e-6`` is a
-    number, a bare ``y``/``Y`` is true and ``n``/``N`` false."""
+    number, a bare ``y``/``Y`` is true and ``n``/``N`` false; within the limits of
+    :mod:`rotor_bearing_sim.safe_yaml`."""
 
     bool_values = {**yaml.SafeLoader.bool_values, "y": True, "n": False}
 
@@ -64,8 +66,9 @@ class ParamSpec:
     ``kind`` is float, int, bool, str or list. A str with ``choices`` is one of them, without
     any string. A list with ``length`` holds that many numbers (each within ±``high``); a list
     without holds distinct non-empty strings containing none of the characters ``forbid`` (by
-    default '.', the separator of dotted parameter names). Numbers lie in [low, high] (``(`` if
-    ``low_open``; None: unbounded); non-finite numbers are always refused.
+    default '.', the separator of dotted parameter names) and none of ``reserved``. Numbers lie
+    in [low, high] (``(`` if ``low_open``; None: unbounded); non-finite numbers are always
+    refused.
     """
 
     name: str
@@ -81,6 +84,7 @@ class ParamSpec:
     low_open: bool = False  # low bound excluded
     forbid: str = "."  # characters a string of a list of strings may not contain
     noun: str = "names"  # what a list of strings holds, for the error message
+    reserved: tuple[str, ...] = ()  # strings a list of strings may not hold (names in use)
 
     def allowed(self) -> str:
         if self.choices:
@@ -190,6 +194,10 @@ def check(spec: ParamSpec, name: str, value: Any) -> Any:
                     else ""))
             if len(set(value)) != len(value):
                 raise bad(f"{spec.noun} repeat")
+            taken = [v for v in value if v in spec.reserved]
+            if taken:
+                raise bad(f"{taken[0]!r} is taken: {spec.noun} may not be "
+                          + " or ".join(repr(r) for r in spec.reserved))
             return tuple(value)
         if len(value) != spec.length or not all(
                 isinstance(v, (int, float)) and not isinstance(v, bool) for v in value):

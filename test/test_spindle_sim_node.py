@@ -58,6 +58,8 @@ from rotor_bearing_sim.model.dynamics import Simulator  # noqa: E402
 from rotor_bearing_sim.nodes import stop_request  # noqa: E402
 from rotor_bearing_sim.nodes.spindle_sim import SpindleSimNode  # noqa: E402
 
+pytestmark = pytest.mark.ros
+
 FS = 25600.0  # default sample rate, samples/s
 DEPTH = "bearings.left.faults.outer_race.depth"
 ARRAY_TOPICS = (*topics.SAMPLE_TOPICS, *topics.MATRIX_TOPICS)
@@ -544,6 +546,30 @@ def test_a_fault_set_while_the_stepping_loops_load_waits_for_them_and_no_topic_s
     assert_as_offline(cfg, faulty, since, loads, acc)
 
 
+def test_a_twin_started_with_a_fault_is_the_twin_given_it_while_running():
+    """The twin started with an outer-race spall in its parameters publishes the bearing loads
+    and accelerometer readings of the offline simulator started healthy and given the same
+    fault while running (at t = 0): the preload reaction and the rest state are the healthy
+    bearings' whichever way the fault arrives."""
+    cfg = load_config().with_parameters(real_time_factor=2.0)
+    spall = {DEPTH: 2.0e-5, "bearings.left.faults.outer_race.position_deg": 0.0}
+    faulty = cfg.with_parameters(**spall)
+    with Graph({"real_time_factor": 2.0, **spall}) as g:
+        g.wait_for_span(0.1, topics.ACCELEROMETERS)
+        assert config_from_yaml(g.config()) == faulty
+        _, loads = g.rows(topics.BEARING_LOADS)
+        _, acc = g.rows(topics.ACCELEROMETERS)
+    i_l, i_a = round(loads[0, 0] * FS), round(acc[0, 0] * FS)
+    end = min(i_l + loads.shape[0], i_a + acc.shape[0])
+    sim = Simulator(cfg)
+    sim.set_faults(faulty)
+    ref = sim.run(end)
+    np.testing.assert_allclose(loads[:end - i_l, 1:], ref.bearing_loads[i_l:].reshape(
+        end - i_l, -1), rtol=1e-9, atol=1e-6)
+    np.testing.assert_allclose(acc[:end - i_a, 1:], ref.accelerometers[i_a:], rtol=1e-9,
+                               atol=1e-6)
+
+
 def test_bad_runtime_faults_are_refused_with_the_reason_and_related_ones_set_together():
     """A ball index beyond ball_count, a negative depth, waviness orders without their
     amplitudes are refused naming the parameter; orders, amplitudes and phases set in one
@@ -607,6 +633,7 @@ def test_pause_reset_and_recovery_from_divergence():
 
 
 # --- console script ---------------------------------------------------------------------------
+@pytest.mark.realtime
 def test_rows_follow_the_sample_rate_in_real_time(procs):
     """At real-time factor 1, the rows published over 10 s of wall time come at the sample
     rate (a line through rows received against receive time: within 1 %), and their total

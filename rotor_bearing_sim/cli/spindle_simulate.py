@@ -27,6 +27,7 @@ from ..config import ConfigError, SpindleConfig, to_yaml
 from ..model.dynamics import Simulator
 from .common import (
     UsageError,
+    check_finite,
     check_signals,
     config_from_args,
     output_file,
@@ -210,6 +211,7 @@ def _main(argv) -> int:
     cfg = _configure(args)
     n = _check_args(args, cfg)
     arrays, wall, setup = simulate(cfg, n, args.matrices_every)
+    check_finite(arrays, arrays["t"])
     write_npz(args.output, arrays)
     result = summary(args, cfg, arrays, wall, setup)
     if args.json:

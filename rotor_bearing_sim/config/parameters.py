@@ -14,6 +14,7 @@ from .sensors import (
     SENSOR_NAMES_SPEC,
     SENSOR_PREFIX,
     accelerometers,
+    check_sensor_step,
     sensor_field_spec,
     sensor_specs,
 )
@@ -91,7 +92,7 @@ GLOBAL_SPECS: tuple[ParamSpec, ...] = (
     _P("faults.seed", int, 0, "", "seed of the random fault quantities (ball diameters from "
        "ball_diameter_std, cage slip) and of the accelerometer noise", 0, 2 ** 31 - 1),
     _P("bearings.names", list, ["left", "right"], "", "bearing names; each has "
-       "bearings.<name>.<field> parameters"),
+       "bearings.<name>.<field> parameters", reserved=("names",)),
 )
 
 BEARING_SPECS: tuple[ParamSpec, ...] = (
@@ -250,6 +251,8 @@ def parse_parameters(params: Mapping[str, Any]) -> SpindleConfig:
         twin=TwinConfig(**{n: get(n) for n in _TWIN}),
         sensors=accelerometers(vals, names),
     )
+    for a in cfg.sensors:
+        check_sensor_step(a, cfg.simulation.step)
     if cfg.model.coupling == "diagonal" and cfg.model.contact_model == "nonlinear":
         raise ConfigError("parameter 'model.coupling' = 'diagonal': needs "
                           "model.contact_model = quasi_linear (the nonlinear ball forces have "

@@ -77,6 +77,7 @@ from ..config import (
     SENSOR_NAMES_SPEC,
     SENSOR_PREFIX,
     SENSOR_SPECS,
+    BearingConfig,
     SpindleConfig,
     global_spec,
     parse_parameters,
@@ -100,7 +101,7 @@ from ..model.dynamics import DivergenceError, Simulator
 from ..schema import ConfigError, coerce
 from . import parameters
 from .qos import ARRAYS, LATCHED
-from .runtime import StoppableNode, run, usage, wait_for_acks
+from .runtime import StoppableNode, bad_parameter, run, usage, wait_for_acks
 
 #: samples per Simulator.run call (≈ 7 ms at the default); the deadline is checked between calls
 BATCH_SAMPLES = 4096
@@ -153,6 +154,9 @@ class SpindleSimNode(StoppableNode):
                          daemon=True).start()
         twin = self.config.twin
         self._end_index = round(twin.max_duration * self._sim.sample_rate)  # 0: no end
+        if twin.max_duration > 0.0 and self._end_index < 1:
+            raise bad_parameter("max_duration", twin.max_duration, "0 (no end) or at least "
+                                f"one sample period, {1.0 / self._sim.sample_rate:g} s")
 
         # the sample arrays: message (refilled each tick) and (t, values) of a batch of samples
         self._samples = {
@@ -309,7 +313,11 @@ class SpindleSimNode(StoppableNode):
         self._sim.set_faults(self.config)
         t = self._faults_since = self._sim.time
         self.get_logger().info(f"faults from t = {t:.6f} s: " + "; ".join(
-            f"{b.name}: {fault_summary(b.faults, t) or 'none'}" for b in self.config.bearings))
+            f"{b.name}: {self._fault_summary(b) or 'none'}" for b in self.config.bearings))
+
+    def _fault_summary(self, bearing: BearingConfig) -> str:
+        """The bearing's faults as /diagnostics states them, its spalls' widths now."""
+        return fault_summary(bearing.faults, self._sim.spall_widths(bearing.name))
 
     def _publish_config(self) -> None:
         """The configuration with every bearing's characteristic frequencies at α_p."""
@@ -489,7 +497,7 @@ class SpindleSimNode(StoppableNode):
             level, message = DiagnosticStatus.WARN, "; ".join(warnings)
         elif requested == 0.0:
             message += " (as fast as possible)"
-        faults = {b.name: fault_summary(b.faults, self._sim.time)
+        faults = {b.name: self._fault_summary(b)
                   for b in self._sim.config.bearings}  # those simulated
         faults = {name: text for name, text in faults.items() if text}
         if faults and level != DiagnosticStatus.ERROR:
