@@ -9,7 +9,7 @@ from rotor_bearing_sim.cli import common
 from rotor_bearing_sim.nodes import runtime
 
 INPUT = {"ConfigError", "UsageError", "StudyError", "OutputError", "LogError", "RecordingError",
-         "CorruptRecording", "DefinitionNotFound"}
+         "CorruptRecording", "DefinitionNotFound", "SchemaNotFound"}
 FAILURE = {"EquilibriumError", "DivergenceError", "SchedulerError", "ProbeError", "NodeFailure"}
 
 
@@ -37,7 +37,7 @@ def test_every_error_has_one_of_the_two_bases():
 
 
 def test_the_modules_raise_the_same_classes():
-    from rotor_bearing_sim import logs, schema
+    from rotor_bearing_sim import foxglove_schemas, logs, schema
     from rotor_bearing_sim.dataset import build, schedulers, study
     from rotor_bearing_sim.model import dynamics, equilibrium
     from rotor_bearing_sim.recording import reader, ros2_mcap
@@ -50,6 +50,7 @@ def test_the_modules_raise_the_same_classes():
     assert equilibrium.EquilibriumError is errors.EquilibriumError
     assert reader.RecordingError is errors.RecordingError
     assert ros2_mcap.DefinitionNotFound is errors.DefinitionNotFound
+    assert foxglove_schemas.SchemaNotFound is errors.SchemaNotFound
 
 
 @pytest.mark.parametrize("name", sorted(INPUT | FAILURE))

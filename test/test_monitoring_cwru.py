@@ -7,7 +7,8 @@ import pytest
 from real_data import CWRU, CWRU_ORDERS, needs_cwru
 from scipy.io import loadmat
 
-from rotor_bearing_sim.monitoring import FaultFrequencies, Thresholds, analyse
+from rotor_bearing_sim.frequencies import CharacteristicFrequencies
+from rotor_bearing_sim.monitoring import Thresholds, analyse
 
 pytestmark = needs_cwru
 
@@ -17,8 +18,9 @@ def record(number: int):
     data = loadmat(CWRU / f"{number}.mat")
     key = f"X{number:03d}"
     f_s = float(data[f"{key}RPM"].item()) / 60.0
-    freqs = FaultFrequencies(f_s, CWRU_ORDERS["ftf"] * f_s, CWRU_ORDERS["bpfo"] * f_s,
-                             CWRU_ORDERS["bpfi"] * f_s, CWRU_ORDERS["bsf"] * f_s)
+    freqs = CharacteristicFrequencies(f_s, CWRU_ORDERS["ftf"] * f_s,
+                                      CWRU_ORDERS["bpfo"] * f_s, CWRU_ORDERS["bpfi"] * f_s,
+                                      CWRU_ORDERS["bsf"] * f_s)
     return data[f"{key}_DE_time"][:, 0], 48000.0 if number == 97 else 12000.0, freqs
 
 

@@ -12,8 +12,9 @@ import pytest
 from matplotlib.text import Annotation, Text
 
 from rotor_bearing_sim import plots
+from rotor_bearing_sim.frequencies import CharacteristicFrequencies
 from rotor_bearing_sim.model.spectra import Peak, amplitude_spectrum
-from rotor_bearing_sim.monitoring import FaultFrequencies, fast_kurtogram
+from rotor_bearing_sim.monitoring import fast_kurtogram
 
 
 def _boxes(fig, ax):
@@ -65,7 +66,7 @@ def test_names_that_do_not_fit_give_way_by_priority():
 def test_envelope_band_names_do_not_overlap():
     """BPFO 114.45 Hz and 2×BSF 111.08 Hz, 3 Hz apart, and the FTF harmonics: all named, none
     over another."""
-    freqs = FaultFrequencies(16.667, 7.153, 114.45, 152.22, 55.54)
+    freqs = CharacteristicFrequencies(16.667, 7.153, 114.45, 152.22, 55.54)
     f = np.linspace(0.0, 600.0, 1201)
     fig, ax = plt.subplots(figsize=(10.0, 3.0))
     pad = plots.plot_envelope(ax, f, np.ones_like(f), freqs, name="left_y")

@@ -15,9 +15,10 @@ import numpy as np
 
 from .. import interface
 from ..config import to_yaml
+from ..frequencies import CharacteristicFrequencies
 from ..model import EquilibriumError
 from ..model.dynamics import DivergenceError, Samples, Simulator
-from ..monitoring import FAULTS, FaultFrequencies, analyse, indicators
+from ..monitoring import FAULTS, analyse, indicators
 from . import store
 from .cases import Case, labels
 from .mcap_case import write_mcap
@@ -121,7 +122,7 @@ def _simulate(sim: Simulator, n: int, signals: tuple[str, ...], every: int
 
 
 def _indicators(sim: Simulator, acc: np.ndarray, analysis: str,
-                frequencies: dict[str, dict[str, float]]) -> dict[str, Any]:
+                frequencies: dict[str, CharacteristicFrequencies]) -> dict[str, Any]:
     """``<sensor>.<indicator>`` of ``INDICATORS[analysis]`` for the accelerometers' readings
     ``acc`` (N × n_s): the raw signal's indicators, and with ``envelope`` the monitor's analysis
     at the bearings' characteristic ``frequencies`` (operating contact angle). NaN where the
@@ -136,9 +137,7 @@ def _indicators(sim: Simulator, acc: np.ndarray, analysis: str,
                 raw = indicators(acc[:, i])
             else:
                 row["status"] = ""
-                freqs = FaultFrequencies(**{k: v for k, v in frequencies[a.bearing].items()
-                                            if k != "contact_angle_deg"})
-                result = analyse(acc[:, i], sim.sample_rate, freqs)
+                result = analyse(acc[:, i], sim.sample_rate, frequencies[a.bearing])
                 raw, band = result.raw, result.band_passed
                 row.update(band_rms=band.rms, band_kurtosis=band.kurtosis,
                            band_lo_hz=result.band_hz[0], band_hi_hz=result.band_hz[1],

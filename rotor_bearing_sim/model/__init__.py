@@ -16,7 +16,8 @@ The compiled kernels are cached in the directory :mod:`rotor_bearing_sim.numba_c
 imported here before any kernel module.
 """
 from .. import numba_cache  # noqa: F401  (sets NUMBA_CACHE_DIR before a kernel is compiled)
-from .bearing import Bearing, CharacteristicFrequencies
+from ..frequencies import CharacteristicFrequencies
+from .bearing import Bearing
 from .equilibrium import (
                           EquilibriumError,
                           bearing_displacement,

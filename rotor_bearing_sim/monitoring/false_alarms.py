@@ -22,8 +22,9 @@ import math
 import numpy as np
 from scipy import integrate, stats
 
+from ..frequencies import CharacteristicFrequencies
 from .analysis import Settings
-from .faults import FLOOR_WIDTH, FaultFrequencies, band_bins, fault_bands
+from .faults import FLOOR_WIDTH, band_bins, fault_bands
 
 __all__ = ["exceedance", "false_alarms_per_window"]
 
@@ -41,7 +42,7 @@ def exceedance(level_db: float, peak_bins: int, floor_bins: int) -> float:
     return max(0.0, 1.0 - integrate.quad(below, lo, hi, limit=200)[0])
 
 
-def false_alarms_per_window(level_db: float, freqs: FaultFrequencies, fs: float,
+def false_alarms_per_window(level_db: float, freqs: CharacteristicFrequencies, fs: float,
                             window_s: float, settings: Settings = Settings()) -> float:
     """Expected number of faults at or above ``level_db`` in the analysis of one sensor's
     ``window_s`` s at ``fs`` Hz of Gaussian noise: each fault's first band (the one that
