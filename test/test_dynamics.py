@@ -349,6 +349,16 @@ def test_divergence_guard_catches_a_non_finite_state():
         sim.run(10)
 
 
+def test_stiffness_recorded_alone_is_the_one_recorded_with_the_damping():
+    """K^cg without D^cg (the twin's stiffness/samples): the same rows and values, no D^cg."""
+    both = simulator(*DAMPED, *UNBALANCED, wrench=CUTTING).run(64, 16)
+    alone = simulator(*DAMPED, *UNBALANCED, wrench=CUTTING).run(64, 16, damping=False)
+    assert alone.damping is None and both.damping is not None
+    np.testing.assert_array_equal(alone.matrix_rows, [0, 16, 32, 48])
+    np.testing.assert_array_equal(alone.stiffness, both.stiffness)
+    np.testing.assert_array_equal(alone.q, both.q)
+
+
 def test_batches_split_anywhere_give_the_same_samples():
     """Not bit for bit: a batch starts from the accumulated t and φs, 1 ulp from the values
     within one long batch. q̈ is the small residual of bearing forces ~ 100 times larger (the

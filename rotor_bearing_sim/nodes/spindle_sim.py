@@ -1,10 +1,11 @@
 """spindle_sim: the spindle's digital twin, running in real time on ROS 2 topics.
 
 Simulation time runs at real_time_factor times wall time (0: as fast as the machine allows).
-Every output sample is published once and in order, in blocks of rows, publish_rate messages
-per second: a lower rate costs less CPU, a higher one gives the samples sooner. If the machine
-cannot keep up, simulation time falls behind and /diagnostics says WARN with the achieved
-factor; the samples never have a gap. If the integration diverges, /diagnostics says ERROR and
+Every output sample is published once and in order on each array topic that has subscribers
+(the others cost nothing), in blocks of rows, publish_rate messages per second: a lower rate
+costs less CPU, a higher one gives the samples sooner. If the machine cannot keep up,
+simulation time falls behind and /diagnostics says WARN with the achieved factor; the samples
+never have a gap. If the integration diverges, /diagnostics says ERROR and
 stepping stops until ~/reset.
 
 Example:
@@ -49,6 +50,7 @@ spindle_config message): derived values, ignored.
 from __future__ import annotations
 
 import math
+import threading
 import time
 from dataclasses import replace
 
@@ -65,6 +67,7 @@ from std_msgs.msg import Float64MultiArray, String
 from std_srvs.srv import SetBool, Trigger
 
 from .. import interface as topics
+from .. import numba_cache
 from ..config import (
     BEARING_SPECS,
     FAULT_SPECS,
@@ -93,7 +96,7 @@ from ..interface import (
     bearing_load_columns,
     fault_summary,
 )
-from ..model import EquilibriumError
+from ..model import EquilibriumError, precompile
 from ..model.dynamics import DivergenceError, Simulator
 from ..schema import ConfigError, coerce
 from . import parameters
@@ -127,12 +130,28 @@ class SpindleSimNode(StoppableNode):
         error."""
         super().__init__(NODE_NAME, **node_options)
         self.config = self._declare_parameters(shared_parameters)
+        log = self.get_logger()
+        log.info(f"loading the compiled stepping loop from {numba_cache.CACHE_DIR} (compiled "
+                 "on a first run, a minute or more)")
+        compiled = precompile.cache_counts()[1]
         try:
-            self._sim = Simulator(self.config)
+            self._sim = precompile.timed("stepping loop", log.info, self._load_simulator)
         except EquilibriumError as e:
             raise ConfigError(f"no static equilibrium for this configuration: {e}") from None
-        self._sim.run(0)  # load the compiled integrator now, not in the first tick
-        self._sim.matrices()
+        # the loops other faults take, loaded on a thread while the twin runs (compiled first
+        # in a child process if the cache was cold); fault changes wait for them
+        # (_apply_faults), so that no tick stalls on a compilation
+        self._child = None
+        if precompile.cache_counts()[1] > compiled:
+            try:
+                self._child = precompile.ChildCompile(self.config)
+            except OSError as e:
+                log.warning(f"no child process to compile the other stepping loops ({e})")
+        self._stopping = False
+        self._loops_ready = threading.Event()
+        self._faults_due = False  # faults set but not yet simulated
+        threading.Thread(target=self._load_stepping_loops, name="stepping loops",
+                         daemon=True).start()
         twin = self.config.twin
         self._end_index = round(twin.max_duration * self._sim.sample_rate)  # 0: no end
         if twin.max_duration > 0.0 and self._end_index < 1:
@@ -200,6 +219,30 @@ class SpindleSimNode(StoppableNode):
             + "".join(f"; faults on {b.name}: {fault_summary(b.faults)}"
                       for b in self.config.bearings if fault_summary(b.faults)))
 
+    def _load_simulator(self) -> Simulator:
+        """The simulator with its compiled paths loaded now, not in the first tick."""
+        sim = Simulator(self.config)
+        sim.run(0)
+        sim.matrices()
+        return sim
+
+    def _load_stepping_loops(self) -> None:
+        start, log = time.monotonic(), self.get_logger()
+        try:
+            if self._child is not None and not self._child.wait(log.info):
+                log.warning("the child process compiling the stepping loops failed: compiling "
+                            "them here")
+            if self._stopping:
+                return
+            precompile.compile_stepping_loops(self.config, log.info)
+        except Exception as e:  # e.g. no equilibrium with a fault: then compiled on need
+            self.get_logger().warning(f"loading the stepping loops failed ({e}); a fault set "
+                                      "at run time may pause the twin while it compiles")
+        else:
+            self.get_logger().info(f"stepping loops for every fault ready after "
+                                   f"{time.monotonic() - start:.1f} s")
+        self._loops_ready.set()
+
     def _publisher(self, msg_type, topic: str, qos):
         """A publisher without the default QoS-event handlers (a subscriber with incompatible
         QoS still warns on its side): they are in every executor wait set, and the executor's
@@ -252,16 +295,25 @@ class SpindleSimNode(StoppableNode):
         faults = [b.faults for b in self.config.bearings]
         self.config, self._pending = self._pending, None
         self._sim.speed_rpm = self.config.speed_rpm
-        changed = faults != [b.faults for b in self.config.bearings]
-        if changed:
-            self._sim.set_faults(self.config)  # from the next sample on
-            self._faults_since = self._sim.time
+        self._faults_due = self._faults_due or faults != [b.faults for b in self.config.bearings]
         self._publish_config()
         text = "set " + ", ".join(f"{p.name} = {p.value!r}" for p in params)
-        if changed:
-            text += f" from t = {self._sim.time:.6f} s; faults: " + "; ".join(
-                f"{b.name}: {self._fault_summary(b) or 'none'}" for b in self.config.bearings)
+        if self._faults_due and not self._loops_ready.is_set():
+            text += ("; the faults act once the stepping loops are loaded (compiling, see "
+                     "above)")
         self.get_logger().info(text)
+        self._apply_faults()
+
+    def _apply_faults(self) -> None:
+        """Simulate the faults set from the next sample on, once every stepping loop is loaded
+        (until then they wait: compiling in this thread would stall every topic)."""
+        if not self._faults_due or not self._loops_ready.is_set():
+            return
+        self._faults_due = False
+        self._sim.set_faults(self.config)
+        t = self._faults_since = self._sim.time
+        self.get_logger().info(f"faults from t = {t:.6f} s: " + "; ".join(
+            f"{b.name}: {self._fault_summary(b) or 'none'}" for b in self.config.bearings))
 
     def _fault_summary(self, bearing: BearingConfig) -> str:
         """The bearing's faults as /diagnostics states them, its spalls' widths now."""
@@ -327,6 +379,7 @@ class SpindleSimNode(StoppableNode):
             return
         if self._waiting and not self._subscribed():
             return
+        self._apply_faults()
         twin, sim = self.config.twin, self._sim
         period = 1.0 / twin.publish_rate
         next_tick = now + 1e-9 * (self._tick.time_until_next_call() or 0)
@@ -348,16 +401,20 @@ class SpindleSimNode(StoppableNode):
     def _step(self, n: int, deadline: float) -> None:
         """Run up to ``n`` samples (stopping before ``deadline``, monotonic s) and publish
         them."""
-        sim, every = self._sim, self.config.twin.stiffness_decimation
-        pieces, matrices = [], None
+        sim, pieces, matrices = self._sim, [], None
+        # work only for topics someone takes: K^cg of stiffness/samples (never D^cg) and the
+        # latest matrices
+        taken = {name for name, pub in self._pub.items() if pub.get_subscription_count() > 0}
+        every = self.config.twin.stiffness_decimation if topics.STIFFNESS_SAMPLES in taken else 0
         start = time.perf_counter()
         try:
             while n > 1 and time.monotonic() < deadline:
                 batch = min(BATCH_SAMPLES, n - 1)
-                pieces.append(sim.run(batch, every))
+                pieces.append(sim.run(batch, every, damping=False))
                 n -= batch
-            kd = sim.matrices()  # K^cg, D^cg at the state of the sample run next: the latest
-            pieces.append(sim.run(1, every))
+            # K^cg, D^cg at the state of the sample run next: the latest
+            kd = sim.matrices() if taken & set(topics.MATRIX_TOPICS) else None
+            pieces.append(sim.run(1, every, damping=False))
             n -= 1
             matrices = kd
         except DivergenceError as e:
@@ -373,12 +430,15 @@ class SpindleSimNode(StoppableNode):
             self._carry = 0.0
         if done:
             began = time.monotonic()
-            self._publish(pieces, matrices)
+            self._publish(pieces, matrices, taken)
             self._publish_s = time.monotonic() - began
 
-    def _publish(self, pieces, matrices) -> None:
-        """Every sample of ``pieces`` on the sample-array topics, the latest on the others."""
+    def _publish(self, pieces, matrices, taken: set[str]) -> None:
+        """Every sample of ``pieces`` on the sample-array topics ``taken`` (those with
+        subscribers when the tick began), the latest on the others."""
         for topic, (message, part) in self._samples.items():
+            if topic not in taken:  # nothing to deliver: no copy, no serialisation
+                continue
             parts = [part(p) for p in pieces]
             if any(t.size for t, _ in parts):  # stiffness/samples: not in every tick
                 self._pub[topic].publish(message.fill(parts))
@@ -437,10 +497,13 @@ class SpindleSimNode(StoppableNode):
             level, message = DiagnosticStatus.WARN, "; ".join(warnings)
         elif requested == 0.0:
             message += " (as fast as possible)"
-        faults = {b.name: self._fault_summary(b) for b in self.config.bearings}
+        faults = {b.name: self._fault_summary(b)
+                  for b in self._sim.config.bearings}  # those simulated
         faults = {name: text for name, text in faults.items() if text}
         if faults and level != DiagnosticStatus.ERROR:
             message += f"; simulated faults on {', '.join(faults)}"
+        if self._faults_due:
+            message += "; faults set, simulated once the stepping loops are loaded"
         values = {
             "real_time_factor": f"{requested:g}",
             "achieved_real_time_factor": f"{achieved:.4g}",
@@ -466,6 +529,9 @@ class SpindleSimNode(StoppableNode):
     def stop(self) -> None:
         self._tick.cancel()
         self._diag.cancel()
+        self._stopping = True
+        if self._child is not None:
+            self._child.stop()
 
     def close(self) -> None:
         """Give reliable subscribers (a recorder) time to acknowledge the last messages."""
