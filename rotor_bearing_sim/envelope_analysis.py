@@ -21,7 +21,7 @@ import numpy as np
 
 from . import monitoring
 from .config import ConfigError, SpindleConfig, frequencies_from_yaml
-from .frequencies import CharacteristicFrequencies
+from .frequencies import LINE_KEYS, CharacteristicFrequencies
 from .interface import ACCELEROMETERS
 from .logs import ArraySeries, LogError, McapLog, config_at
 from .model import spectra
@@ -236,9 +236,11 @@ def analyse(log: McapLog | str | os.PathLike, *, topic: str | None = None,
         if b not in blocks:
             raise LogError(f"recorded spindle_config: no characteristic_frequencies.{b} (it "
                            f"gives {', '.join(blocks) or 'none'})")
-        if not min(blocks[b].lines) > 0.0:
-            raise LogError(f"recorded spindle_config: characteristic_frequencies.{b}: every "
-                           "line must be positive (the shaft turning)")
+        bad = [k for k, v in zip(LINE_KEYS, blocks[b].lines) if not v > 0.0]
+        if bad:
+            raise LogError(f"recorded spindle_config: characteristic_frequencies.{b}.{bad[0]} = "
+                           f"{getattr(blocks[b], bad[0]):g}: must be positive (the shaft "
+                           "turning)")
         freqs[b] = blocks[b]
     f_c = min(f.f_c for f in freqs.values())
     if n < RESOLVED_CAGE_BINS * rate / f_c:

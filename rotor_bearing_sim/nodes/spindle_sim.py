@@ -130,6 +130,11 @@ class SpindleSimNode(StoppableNode):
         error."""
         super().__init__(NODE_NAME, **node_options)
         self.config = self._declare_parameters(shared_parameters)
+        rate = self.config.simulation.sample_rate
+        self._end_index = round(self.config.twin.max_duration * rate)  # 0: no end
+        if self.config.twin.max_duration > 0.0 and self._end_index < 1:
+            raise bad_parameter("max_duration", self.config.twin.max_duration, "0 (no end) or at "
+                                f"least one sample period, {1.0 / rate:g} s")
         log = self.get_logger()
         log.info(f"loading the compiled stepping loop from {numba_cache.CACHE_DIR} (compiled "
                  "on a first run, a minute or more)")
@@ -153,10 +158,6 @@ class SpindleSimNode(StoppableNode):
         threading.Thread(target=self._load_stepping_loops, name="stepping loops",
                          daemon=True).start()
         twin = self.config.twin
-        self._end_index = round(twin.max_duration * self._sim.sample_rate)  # 0: no end
-        if twin.max_duration > 0.0 and self._end_index < 1:
-            raise bad_parameter("max_duration", twin.max_duration, "0 (no end) or at least "
-                                f"one sample period, {1.0 / self._sim.sample_rate:g} s")
 
         # the sample arrays: message (refilled each tick) and (t, values) of a batch of samples
         self._samples = {
