@@ -161,7 +161,7 @@ _RECORDING_FAULTS = [
     ("env_deep.mcap", "deeper than"),
     ("env_garbage.mcap", "spindle_config"),
     ("env_bpfo_list.mcap", "characteristic_frequencies.left.bpfo"),
-    ("env_no_bpfo.mcap", "lacks bpfo"),
+    ("env_no_bpfo.mcap", "bpfo' is missing"),
     ("env_one_bearing.mcap", "characteristic_frequencies.right"),
     ("env_fc_zero.mcap", "f_c"),
     ("env_fc_negative.mcap", "f_c"),

@@ -10,7 +10,8 @@ from rotor_bearing_sim.nodes import runtime
 
 INPUT = {"ConfigError", "UsageError", "StudyError", "OutputError", "LogError", "RecordingError",
          "CorruptRecording", "DefinitionNotFound", "SchemaNotFound"}
-FAILURE = {"EquilibriumError", "DivergenceError", "SchedulerError", "ProbeError", "NodeFailure"}
+FAILURE = {"EquilibriumError", "DivergenceError", "SchedulerError", "ProbeError", "NodeFailure",
+           "NonFiniteOutput"}
 
 
 def instance(cls):

@@ -190,14 +190,14 @@ def test_waviness_follows_wardles_rules(race, order, radial):
 
 
 def test_ball_diameter_deviations_give_lines_at_multiples_of_the_cage_frequency():
-    """Every line of the radial load (≥ 5 % of the strongest) is a multiple k f_c: within half
-    a bin plus 0.1 % (f_c at α_p here, the simulated cage turns at the free angle's rate, 0.05 %
-    slower)."""
+    """Every line of the radial load (≥ 5 % of the strongest) is a multiple k f_c, the strongest
+    f_c itself (the ball set's deviations turn with the cage): within half a bin plus 0.1 % (f_c
+    at α_p here, the simulated cage turns at the free angle's rate, 0.05 % slower)."""
     spectra = runs.load_spectra(["bearings.left.faults.ball_diameter_std:=1.0e-6"])
     f, amplitude, (_, level) = spectra.f, spectra.amplitudes[:, 0], spectra.strongest(0)
     f_c = spectra.simulator.rotor.bearings[0].operating_frequencies(1000.0).f_c
     lines = signal.find_peaks(amplitude, height=0.05 * level)[0]
-    assert lines.size >= 2
+    assert lines.size >= 1 and round(f[lines[np.argmax(amplitude[lines])]] / f_c) == 1
     for i in lines:
         k = round(f[i] / f_c)
         assert k >= 1 and abs(f[i] - k * f_c) <= 0.25 + 1e-3 * f[i], (f[i], f_c)

@@ -74,8 +74,8 @@ def frequencies_from_yaml(text: str, node_name: str = NODE_NAME
         try:
             out[bearing] = CharacteristicFrequencies.from_dict(entry)
         except KeyError as e:
-            raise ConfigError(f"configuration text: '{FREQUENCIES_PREFIX}.{bearing}' lacks "
-                              f"{e.args[0]}") from None
+            raise ConfigError(f"parameter '{FREQUENCIES_PREFIX}.{bearing}.{e.args[0]}' is "
+                              "missing") from None
         except (TypeError, ValueError) as e:
             raise ConfigError(f"parameter '{FREQUENCIES_PREFIX}.{bearing}': {e}") from None
     return out

@@ -19,7 +19,9 @@ from ..frequencies import CharacteristicFrequencies
 from ..model.dynamics import Samples, Simulator
 
 SPEED_RPM = 1000.0  # the default spindle's speed
-SETTLE = 0.2  # s simulated and dropped before a record (past the start-up transient)
+#: s simulated and dropped before a record: past the start-up transient (a faulty bearing starts
+#: from the healthy rest state, which rings the rotor modes near 410-425 Hz for some 0.3 s)
+SETTLE = 0.5
 BEARING = "left"  # the defective bearing
 SPALL_WIDTH = 1.0e-3  # m of arc along the race (or the ball)
 SPALL_DEPTH = 2.0e-5  # m; the ball cannot reach deeper than 0.06 mm into a 1 mm spall
