@@ -208,6 +208,10 @@ def _alive(pid: int) -> bool:
         return False
 
 
+#: the nodes spindle_demo starts without --live-port: the twin, the monitor, the recorder
+NODES = 3
+
+
 @pytest.mark.parametrize("sig", [signal.SIGTERM, signal.SIGINT])
 @pytest.mark.ros
 @pytest.mark.slow
@@ -224,7 +228,7 @@ def test_spindle_demo_stops_its_nodes_on_a_signal(sig, tmp_path):
     deadline = time.monotonic() + 300.0  # a cold numba cache compiles the twin's kernels
     nodes: list[int] = []
     try:
-        while not (log.exists() and log.stat().st_size > 0 and len(_children(proc.pid)) == 2):
+        while not (log.exists() and log.stat().st_size > 0 and len(_children(proc.pid)) == NODES):
             assert proc.poll() is None, proc.communicate()
             assert time.monotonic() < deadline, "the demo's nodes did not start"
             time.sleep(0.2)
