@@ -116,6 +116,9 @@ def test_a_replayed_faulty_run_gives_the_same_statuses(tmp_path):
         replay_start = time.monotonic()
         nodes.start("spindle_monitor", *monitor_args(),
                     log=tmp_path / "replay.log")
+        # the replay starts once the monitor is up (it reports waiting for a spindle_config)
+        session.wait_for("spindle_monitor", lambda s: True, "the replay monitor", replay_start,
+                         STARTUP_S)
         player = nodes.start("mcap_player", "-p", f"input:={bag}", log=tmp_path / "player.log")
         assert player.wait(timeout=60.0) == 0
         replayed = [s for s in session.since(replay_start) if s[2] != "STALE"]
