@@ -7,7 +7,7 @@ Importing this module (the model package does, before any kernel module) sets
     $XDG_CACHE_HOME/rotor_bearing_sim/numba/<key>      (XDG_CACHE_HOME default ~/.cache)
 
 ``<key>`` is a hash of the sources of the model modules that define compiled (``@njit``)
-functions.
+functions or intrinsics (``@intrinsic``, compiled into the kernels that use them).
 numba checks only the timestamp of a cached function's own file, not of the kernels inlined
 into it from another, so a changed kernel must change the directory. If the directory cannot
 be created, ``NUMBA_CACHE_DIR`` is left unset and numba picks its own place (``__pycache__``).
@@ -24,12 +24,12 @@ from typing import Mapping, MutableMapping
 
 ENV = "NUMBA_CACHE_DIR"
 MODEL_DIR = Path(__file__).resolve().parent / "model"
-_COMPILES = re.compile(rb"^@(?:numba\.)?n?jit\b", re.MULTILINE)  # a decorated kernel
+_COMPILES = re.compile(rb"^@(?:numba\.)?(?:n?jit|intrinsic)\b", re.MULTILINE)  # compiled code
 
 
 def source_key(model_dir: Path = MODEL_DIR) -> str:
     """12 hex digits of a SHA-1 of every module in ``model_dir`` that defines a compiled
-    (``@njit``) function (name and text, in name order)."""
+    (``@njit``) function or an intrinsic (name and text, in name order)."""
     digest = hashlib.sha1()
     for path in sorted(model_dir.glob("*.py")):
         text = path.read_bytes()

@@ -26,7 +26,7 @@ def test_the_key_changes_with_a_compiled_module_and_only_then(tmp_path):
     with open(model / "modal.py", "a") as f:  # plain Python: its cache entries do not exist
         f.write("\n# an edit\n")
     assert numba_cache.source_key(model) == key
-    for name in ("kernel.py", "dynamics.py", "faults.py"):  # each defines compiled functions
+    for name in ("kernel.py", "dynamics.py", "faults.py", "array_views.py"):  # compiled code
         text = (model / name).read_text()
         (model / name).write_text(text + "\n# an edit\n")
         assert numba_cache.source_key(model) != key, name

@@ -49,6 +49,7 @@ from ..config import (
 from ..errors import DivergenceError
 from . import kernel
 from .acquisition import Acquisition
+from .array_views import borrowed
 from .equilibrium import quasi_linear_equilibrium, static_equilibrium
 from .faults import CageSlip, without_faults
 from .kernel import (
@@ -416,6 +417,9 @@ def _integrate(restoring, offsets_of, system, fd, st, batch, out):
     out.k, out.d at the samples whose global index (first + i) is a multiple of ``every``;
     D^cg only if out.d has rows (else K^cg alone, two congruences fewer).
 
+    The arrays the stages take are borrowed views (:mod:`.array_views`): no reference counting
+    in the loop.
+
     Faults: before each stage the faulted bearings' ball offsets (``fd``, the
     :data:`.kernel.FaultArrays`; ``offsets_of``: :func:`.kernel.fault_offsets` or, for race
     spalls alone, :func:`.kernel.race_spall_offsets`, chosen at compile time) are set in
@@ -433,6 +437,18 @@ def _integrate(restoring, offsets_of, system, fd, st, batch, out):
     sv, params, rings, preload, tmat, sens, paths, ring_preload = system
     state, housing, cage_phase, offsets, work = st
     t0, phi0, h, steps_per_sample, rates, slip, every, first = batch
+    sv = borrowed(sv)
+    params = borrowed(params)
+    rings = borrowed(rings)
+    preload = borrowed(preload)
+    tmat = borrowed(tmat)
+    sens = borrowed(sens)
+    paths = borrowed(paths)
+    ring_preload = borrowed(ring_preload)
+    offsets = borrowed(offsets)
+    work = borrowed(work)
+    fd = kernel.FaultArrays(borrowed(fd.faulted), borrowed(fd.deviations), borrowed(fd.spalls),
+                            borrowed(fd.waviness))
     out_t, out_q, out_qd, out_qdd, out_loads, out_acc, out_k, out_d = out
     nb = params.shape[0]
     ns = sens.shape[0]

@@ -65,6 +65,7 @@ import numpy as np
 from numba import njit
 
 from . import ball_equilibrium as ball
+from .array_views import borrowed_flat
 from .kernel_options import FASTMATH, JIT
 
 # parameter vector layout of one bearing
@@ -646,8 +647,9 @@ def stepping_sum(params, rings, offsets, work, b, x, y, z, tx, ty, vx, vy, vz, w
     (no last centre pressing on the outer race, a step of ``ball.JUMP`` or more, a singular
     R_V) is marked in work[b, 3] and taken by :func:`step_ball` (``iterations`` Newton steps,
     or a converged solve) after it. work is indexed flat, with the constant row length
-    ``BALLS_MAX``: the compiler then needs no run-time test that its rows do not overlap."""
-    w = work.reshape(work.size)
+    ``BALLS_MAX`` (a borrowed view, :mod:`.array_views`): the compiler then needs no run-time
+    test that its rows do not overlap."""
+    w = borrowed_flat(work)
     m = BALLS_MAX
     at = b * W_ROWS * m
     if not solve:
