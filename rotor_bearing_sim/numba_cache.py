@@ -7,7 +7,8 @@ Importing this module (the model package does, before any kernel module) sets
     $XDG_CACHE_HOME/rotor_bearing_sim/numba/<key>      (XDG_CACHE_HOME default ~/.cache)
 
 ``<key>`` is a hash of the sources of the model modules that define compiled (``@njit``)
-functions or intrinsics (``@intrinsic``, compiled into the kernels that use them).
+functions or intrinsics (``@intrinsic``, compiled into the kernels that use them), and of the
+options they are compiled with (``kernel_options.py``).
 numba checks only the timestamp of a cached function's own file, not of the kernels inlined
 into it from another, so a changed kernel must change the directory. If the directory cannot
 be created, ``NUMBA_CACHE_DIR`` is left unset and numba picks its own place (``__pycache__``).
@@ -24,16 +25,20 @@ from typing import Mapping, MutableMapping
 
 ENV = "NUMBA_CACHE_DIR"
 MODEL_DIR = Path(__file__).resolve().parent / "model"
-_COMPILES = re.compile(rb"^@(?:numba\.)?(?:n?jit|intrinsic)\b", re.MULTILINE)  # compiled code
+#: a compiled function or an intrinsic, decorated or wrapped, under any module path
+_COMPILES = re.compile(rb"(?:^\s*@|=\s*)(?:[\w.]*\.)?(?:n?jit|intrinsic)\b", re.MULTILINE)
+#: the options every kernel is compiled with
+_OPTIONS = "kernel_options.py"
 
 
 def source_key(model_dir: Path = MODEL_DIR) -> str:
     """12 hex digits of a SHA-1 of every module in ``model_dir`` that defines a compiled
-    (``@njit``) function or an intrinsic (name and text, in name order)."""
+    (``@njit``) function or an intrinsic, and of the kernels' options (``kernel_options.py``)
+    (name and text, in name order)."""
     digest = hashlib.sha1()
     for path in sorted(model_dir.glob("*.py")):
         text = path.read_bytes()
-        if _COMPILES.search(text):
+        if path.name == _OPTIONS or _COMPILES.search(text):
             digest.update(path.name.encode() + b"\0" + text + b"\0")
     return digest.hexdigest()[:12]
 

@@ -26,7 +26,7 @@ def test_the_key_changes_with_a_compiled_module_and_only_then(tmp_path):
     with open(model / "modal.py", "a") as f:  # plain Python: its cache entries do not exist
         f.write("\n# an edit\n")
     assert numba_cache.source_key(model) == key
-    for name in ("kernel.py", "dynamics.py", "faults.py", "array_views.py"):  # compiled code
+    for name in ("kernel.py", "dynamics.py", "faults.py", "array_views.py", "kernel_options.py"):
         text = (model / name).read_text()
         (model / name).write_text(text + "\n# an edit\n")
         assert numba_cache.source_key(model) != key, name
@@ -34,6 +34,10 @@ def test_the_key_changes_with_a_compiled_module_and_only_then(tmp_path):
     assert numba_cache.source_key(model) == key
     (model / "new_kernels.py").write_text("from numba import njit\n\n\n@njit(cache=True)\n"
                                           "def f(x):\n    return x\n")
+    assert numba_cache.source_key(model) != key
+    key = numba_cache.source_key(model)
+    (model / "wrapped.py").write_text("import numba\n\n\ndef g(x):\n    return x\n\n\n"
+                                      "f = numba.njit(g)\n")
     assert numba_cache.source_key(model) != key
 
 

@@ -49,7 +49,7 @@ def borrowed_flat(typingctx, arr):
     ``arr.reshape(arr.size)`` without the run-time reshape call and without a count."""
     if not isinstance(arr, types.Array) or arr.layout != "C":
         return None
-    flat = types.Array(arr.dtype, 1, "C")
+    flat = arr.copy(ndim=1, layout="C")  # its dtype, read-only and aligned flags kept
 
     def codegen(context, builder, signature, args):
         def shape(src):

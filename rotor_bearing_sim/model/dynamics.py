@@ -434,22 +434,22 @@ def _integrate(restoring, offsets_of, system, fd, st, batch, out):
     failing step). Returns (status, samples completed, time of the failure or end, ball
     deformation).
     """
-    sv, params, rings, preload, tmat, sens, paths, ring_preload = system
-    state, housing, cage_phase, offsets, work = st
-    t0, phi0, h, steps_per_sample, rates, slip, every, first = batch
-    sv = borrowed(sv)
-    params = borrowed(params)
-    rings = borrowed(rings)
-    preload = borrowed(preload)
-    tmat = borrowed(tmat)
-    sens = borrowed(sens)
-    paths = borrowed(paths)
-    ring_preload = borrowed(ring_preload)
-    offsets = borrowed(offsets)
-    work = borrowed(work)
+    # borrowed views of the arguments (their caller holds them for the call): never return one,
+    # store one, or borrow an array allocated here (numba frees a local after its last use)
+    sv, params, rings, preload = (borrowed(system.sv), borrowed(system.params),
+                                  borrowed(system.rings), borrowed(system.preload))
+    tmat, sens, paths, ring_preload = (borrowed(system.tmat), borrowed(system.sens),
+                                       borrowed(system.paths), borrowed(system.ring_preload))
+    state, housing, cage_phase = borrowed(st.rotor), borrowed(st.housing), borrowed(st.cage_phase)
+    offsets, work = borrowed(st.offsets), borrowed(st.work)
+    t0, phi0, h, steps_per_sample, _, _, every, first = batch
+    rates, slip = borrowed(batch.rates), borrowed(batch.slip)
     fd = kernel.FaultArrays(borrowed(fd.faulted), borrowed(fd.deviations), borrowed(fd.spalls),
                             borrowed(fd.waviness))
-    out_t, out_q, out_qd, out_qdd, out_loads, out_acc, out_k, out_d = out
+    out_t, out_q, out_qd, out_qdd = (borrowed(out.t), borrowed(out.q), borrowed(out.qd),
+                                     borrowed(out.qdd))
+    out_loads, out_acc, out_k, out_d = (borrowed(out.loads), borrowed(out.acc), borrowed(out.k),
+                                        borrowed(out.d))
     nb = params.shape[0]
     ns = sens.shape[0]
     faulted = False
