@@ -11,6 +11,8 @@ A borrowed view is valid only while its owner lives: take it of a compiled funct
 """
 from __future__ import annotations
 
+from typing import Any, Callable, cast
+
 from numba import types
 from numba.core import cgutils
 from numba.extending import intrinsic
@@ -31,7 +33,7 @@ def _view(context, builder, arr_type, view_type, value, shape, strides):
 
 
 @intrinsic
-def borrowed(typingctx, arr):
+def _borrowed(typingctx, arr):
     """``arr``'s data, shape and strides in a view without a reference count (see the module
     docstring)."""
     if not isinstance(arr, types.Array):
@@ -44,7 +46,7 @@ def borrowed(typingctx, arr):
 
 
 @intrinsic
-def borrowed_flat(typingctx, arr):
+def _borrowed_flat(typingctx, arr):
     """The C-contiguous ``arr`` as a borrowed one-dimensional view of all its elements:
     ``arr.reshape(arr.size)`` without the run-time reshape call and without a count."""
     if not isinstance(arr, types.Array) or arr.layout != "C":
@@ -61,3 +63,9 @@ def borrowed_flat(typingctx, arr):
         return _view(context, builder, arr, flat, args[0], shape, strides)
 
     return flat(arr), codegen
+
+
+#: ``borrowed(arr)`` and ``borrowed_flat(arr)`` as compiled code calls them (an intrinsic's
+#: Python signature holds numba's typing context first)
+borrowed = cast(Callable[[Any], Any], _borrowed)
+borrowed_flat = cast(Callable[[Any], Any], _borrowed_flat)
