@@ -674,7 +674,9 @@ def test_pause_reset_and_recovery_from_divergence():
 # --- console script ---------------------------------------------------------------------------
 @pytest.mark.realtime
 def test_rows_follow_the_sample_rate_in_real_time(procs):
-    """At real-time factor 1, the rows published over 10 s of wall time come at the sample
+    """At real-time factor 1, the rows published over 10 s of wall time, from 2 s after the
+    first message (the start-up: its first ticks, and the subscriber matched, may leave the
+    twin a few hundred milliseconds behind, which it catches up), come at the sample
     rate (a line through rows received against receive time: within 1 %), and their total
     is sample rate × the time between the first and last message within one publish period and
     30 ms of samples (the delivery jitter of a message; a tick's rows follow its wall time)."""
@@ -682,11 +684,11 @@ def test_rows_follow_the_sample_rate_in_real_time(procs):
         procs.append(start_twin())
         wait_until(lambda: g.count(topics.POSE) > 0, "the twin's first message")
         wait_until(lambda: (g.timed(topics.POSE)[-1][0]
-                            - g.timed(topics.POSE)[0][0]) > 10.6, "10 s of messages",
+                            - g.timed(topics.POSE)[0][0]) > 12.1, "12 s of messages",
                    timeout=30.0)
         msgs = g.timed(topics.POSE)
     recv = np.array([w for w, _ in msgs])
-    i0 = int(np.searchsorted(recv, recv[0] + 0.5))  # past start-up
+    i0 = int(np.searchsorted(recv, recv[0] + 2.0))  # past start-up
     blocks = [unpack(m)[2] for _, m in msgs]
     rows = sum(b.shape[0] for b in blocks[i0 + 1:])
     # the rows received against their receive times: the slope is the achieved sample rate
