@@ -40,6 +40,7 @@ from ..config import ConfigError, SpindleConfig, to_yaml
 from ..errors import NodeFailure
 from ..interface import (
     ACCELERATION_COLUMNS,
+    ACCELEROMETERS,
     CLOCK,
     DIAGNOSTICS,
     POSE,
@@ -254,6 +255,12 @@ class Watcher:
                   f"(depth {FAULT['depth'] * 1e6:g} µm, width {FAULT['width'] * 1e3:g} mm, at "
                   f"{FAULT['position_deg']:g}°)", flush=True)
 
+    def monitor_listening(self) -> bool:
+        """Whether the monitor's subscription to the accelerometers is in the graph (the twin
+        started after it, the monitor's window fills from the first sample)."""
+        return any(info.node_name == MONITOR
+                   for info in self.node.get_subscriptions_info_by_topic("/" + ACCELEROMETERS))
+
     def _on_clock(self, msg) -> None:
         self.sim_time = msg.clock.sec + 1e-9 * msg.clock.nanosec
         if (self.sim_time >= self.fault_at and self.fault_set_s is None
@@ -308,6 +315,16 @@ def _record(args, cfg: SpindleConfig, log: str, watcher: Watcher) -> float | Non
             nodes.append(watched[-1][1])
             print(f"live view: open {url} in Foxglove (Open connection → Foxglove WebSocket; "
                   "layout config/foxglove_layout.json)", flush=True)
+        deadline = time.monotonic() + STARTUP_TIMEOUT_S
+        while not watcher.monitor_listening() and not STOP.is_set():
+            for name, proc in watched:
+                if proc.poll() is not None:
+                    raise NodeFailure(f"{name} exited with status {proc.returncode} before "
+                                      "the twin started")
+            if time.monotonic() > deadline:
+                raise NodeFailure(f"{MONITOR} did not subscribe to /{ACCELEROMETERS} within "
+                                  f"{STARTUP_TIMEOUT_S:g} s")
+            watcher.spin(POLL_S)
         twin = _start(_node("spindle_sim", params_file))
         nodes.append(twin)
         start = time.monotonic()
