@@ -290,6 +290,20 @@ class Watcher:
         self._rclpy.shutdown(context=self.context)
 
 
+def _watch_until(watcher: Watcher, watched: list, done, limit_s: float, event: str,
+                 late: str) -> None:
+    """Spin ``watcher`` until ``done()`` or a stop request; NodeFailure if a ``watched``
+    (name, process) exits first (before ``event``) or after ``limit_s`` s (``late``)."""
+    end = time.monotonic() + limit_s
+    while not done() and not STOP.is_set():
+        for name, proc in watched:
+            if proc.poll() is not None:
+                raise NodeFailure(f"{name} exited with status {proc.returncode} before {event}")
+        if time.monotonic() > end:
+            raise NodeFailure(late)
+        watcher.spin(POLL_S)
+
+
 def _record(args, cfg: SpindleConfig, log: str, watcher: Watcher) -> float | None:
     """Run the recorder, the monitor and the twin to the end of the run, the fault set on
     time; the wall time, or None if a signal stopped them. NodeFailure if a node fails."""
@@ -315,30 +329,16 @@ def _record(args, cfg: SpindleConfig, log: str, watcher: Watcher) -> float | Non
             nodes.append(watched[-1][1])
             print(f"live view: open {url} in Foxglove (Open connection → Foxglove WebSocket; "
                   "layout config/foxglove_layout.json)", flush=True)
-        deadline = time.monotonic() + STARTUP_TIMEOUT_S
-        while not watcher.monitor_listening() and not STOP.is_set():
-            for name, proc in watched:
-                if proc.poll() is not None:
-                    raise NodeFailure(f"{name} exited with status {proc.returncode} before "
-                                      "the twin started")
-            if time.monotonic() > deadline:
-                raise NodeFailure(f"{MONITOR} did not subscribe to /{ACCELEROMETERS} within "
-                                  f"{STARTUP_TIMEOUT_S:g} s")
-            watcher.spin(POLL_S)
+        _watch_until(watcher, watched, watcher.monitor_listening, STARTUP_TIMEOUT_S,
+                     "the twin started", f"{MONITOR} did not subscribe to /{ACCELEROMETERS} "
+                     f"within {STARTUP_TIMEOUT_S:g} s")
         twin = _start(_node("spindle_sim", params_file))
         nodes.append(twin)
         start = time.monotonic()
         limit = STARTUP_TIMEOUT_S + 10.0 * args.duration + 60.0
-        while twin.poll() is None and not STOP.is_set():
-            for name, proc in watched:
-                if proc.poll() is not None:
-                    raise NodeFailure(f"{name} exited with status {proc.returncode} before "
-                                      "the twin finished")
-            if time.monotonic() - start > limit:
-                raise NodeFailure(f"spindle_sim did not finish within {limit:g} s (the twin "
-                                  "waits for the recorder's subscriptions: did mcap_recorder "
-                                  "start?)")
-            watcher.spin(POLL_S)
+        _watch_until(watcher, watched, lambda: twin.poll() is not None, limit,
+                     "the twin finished", f"spindle_sim did not finish within {limit:g} s (the "
+                     "twin waits for the recorder's subscriptions: did mcap_recorder start?)")
         wall = time.monotonic() - start
         if STOP.is_set():
             return None
